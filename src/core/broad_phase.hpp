@@ -1,0 +1,44 @@
+// Broad phase: a uniform grid of columns in x-y, periodic in y, that lists the floe pairs
+// whose bounding spheres overlap. O(N) to build and to query; no allocation once warm.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace pancake {
+
+struct CandidatePair {
+  std::uint32_t a;  // slot, a < b
+  std::uint32_t b;  // slot
+  double shift_y;   // m, added to b's y to bring it next to a across the periodic seam
+};
+
+class BroadPhase {
+ public:
+  // reach: centre distance below which two floes may touch (sum of outer radii), m;
+  // width: period in y, m (must be at least 2 reach so that one image is nearest)
+  BroadPhase(double reach, double width);
+
+  // pairs sorted by (a, b), each once, with the nearest periodic image
+  void find_pairs(const std::vector<Vec3>& positions, std::vector<CandidatePair>& pairs);
+
+  double reach() const { return reach_; }
+
+ private:
+  double reach_, width_;
+  int ny_ = 1;
+  double cell_y_ = 0.0;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
+  std::vector<CandidatePair> scratch_;
+};
+
+// y wrapped into [0, width)
+inline double wrap_periodic(double y, double width) {
+  double w = y - width * std::floor(y / width);
+  return w >= width ? 0.0 : w;
+}
+
+}  // namespace pancake

@@ -1,0 +1,140 @@
+#include "core/contact_law.hpp"
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <map>
+
+namespace pancake {
+
+namespace {
+
+struct Rebound {
+  double restitution;
+  double duration;
+};
+
+// delta'' = -delta - 2 zeta delta' with delta(0) = 0, delta'(0) = 1 (omega_0 = 1, v_0 = 1),
+// until the force delta + 2 zeta delta' reaches zero; RK4 with the end located by
+// interpolation. Step 1e-4: the result is good to ~1e-9, far inside the 1% asked.
+Rebound solve_rebound(double zeta) {
+  double x = 0.0, v = 1.0, t = 0.0;
+  const double h = 1e-4;
+  auto acc = [zeta](double xx, double vv) { return -xx - 2.0 * zeta * vv; };
+  auto force = [zeta](double xx, double vv) { return xx + 2.0 * zeta * vv; };
+  double f = force(x, v);
+  for (int i = 0; i < 10000000; ++i) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+    const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    const double fn = force(xn, vn);
+    if (fn <= 0.0 || xn <= 0.0) {
+      // the force (or the overlap) crosses zero inside this step
+      const double s = (fn <= 0.0) ? f / (f - fn) : x / (x - xn);
+      return {-(v + s * (vn - v)), t + s * h};
+    }
+    x = xn;
+    v = vn;
+    f = fn;
+    t += h;
+  }
+  throw std::runtime_error("restitution calibration: the collision did not end");
+}
+
+}  // namespace
+
+double restitution_for_damping_ratio(double zeta) {
+  if (zeta <= 0.0) return 1.0;
+  return solve_rebound(zeta).restitution;
+}
+
+double contact_duration_for_damping_ratio(double zeta) {
+  if (zeta <= 0.0) return std::acos(-1.0);
+  return solve_rebound(zeta).duration;
+}
+
+double damping_ratio_for_restitution(double e) {
+  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument("restitution must be in (0, 1]");
+  if (e == 1.0) return 0.0;
+  // a scene asks for one or two values: remember them
+  static std::mutex mutex;
+  static std::map<double, double> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto it = cache.find(e); it != cache.end()) return it->second;
+
+  // restitution falls monotonically with zeta; bracket, then bisect
+  double lo = 0.0, hi = 1.0;
+  while (restitution_for_damping_ratio(hi) > e) {
+    lo = hi;
+    hi *= 2.0;
+    if (hi > 1e6) throw std::runtime_error("restitution calibration: no damping gives e = " + std::to_string(e));
+  }
+  for (int i = 0; i < 60 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (restitution_for_damping_ratio(mid) > e ? lo : hi) = mid;
+  }
+  const double zeta = 0.5 * (lo + hi);
+  cache[e] = zeta;
+  return zeta;
+}
+
+double ContactLaw::viscosity(double m_eff) const {
+  return 2.0 * damping_ratio * std::sqrt(stiffness_n * m_eff);
+}
+
+PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
+                               const BodyMotion& a, const BodyMotion& b, double dt,
+                               Vec3& tangential) {
+  PointForce out;
+  const Vec3& n = cp.normal;
+  const double kn = cp.weight * law.stiffness_n;
+  const double kt = cp.weight * law.stiffness_t;
+
+  // velocity of b relative to a at the contact point
+  const Vec3 u = b.velocity_at(cp.point) - a.velocity_at(cp.point);
+  const double un = u.dot(n);
+  out.approach_speed = -un;
+
+  if (cp.overlap <= 0.0) {
+    // a manifold point that has lifted off: no force, the spring relaxes
+    tangential.setZero();
+    return out;
+  }
+
+  const double elastic = kn * cp.overlap;
+  const double fn = std::max(0.0, elastic - cp.weight * viscosity * un);
+  out.normal_force = fn;
+  out.damping_force = fn - elastic;
+
+  // keep the stored tangential force in the current tangent plane, with its magnitude
+  const double old_mag = tangential.norm();
+  tangential -= tangential.dot(n) * n;
+  const double in_plane = tangential.norm();
+  if (in_plane > 0.0) tangential *= old_mag / in_plane;
+
+  if (kt > 0.0) {
+    const Vec3 ut = u - un * n;
+    // the spring resists the slip of b relative to a
+    tangential -= kt * dt * ut;
+    const double cap = law.friction * fn;
+    const double mag2 = tangential.squaredNorm();
+    if (mag2 > cap * cap) {
+      const double mag = std::sqrt(mag2);
+      out.friction_loss = (mag2 - cap * cap) / (2.0 * kt);
+      tangential *= (mag > 0.0 ? cap / mag : 0.0);
+      out.slipping = true;
+    }
+    out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap + tangential.squaredNorm() / (2.0 * kt);
+  } else {
+    tangential.setZero();
+    out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap;
+  }
+
+  out.force_on_b = fn * n + tangential;
+  return out;
+}
+
+}  // namespace pancake

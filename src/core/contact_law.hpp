@@ -1,0 +1,59 @@
+// Contact law (paper eqs 1-2, SPEC §2): normal spring-dashpot that never pulls, incremental
+// tangential spring capped at Coulomb's limit, and the restitution calibration.
+#pragma once
+
+#include <cstdint>
+
+#include "core/narrow_phase.hpp"
+#include "core/vec.hpp"
+
+namespace pancake {
+
+// Damping ratio zeta = c / (2 sqrt(k m)) whose collision, under F_n = max(0, k delta + c
+// delta_dot), rebounds with restitution e. The textbook formula assumes the dashpot may pull
+// at the end of contact; without tension the contact ends earlier (when the force reaches
+// zero), so the map is computed from the exact one-degree-of-freedom solution and inverted.
+double damping_ratio_for_restitution(double e);
+
+// restitution of a no-tension spring-dashpot collision with damping ratio zeta
+double restitution_for_damping_ratio(double zeta);
+
+// duration of a head-on no-tension collision, in units of 1/omega_0 = sqrt(m/k)
+double contact_duration_for_damping_ratio(double zeta);
+
+struct ContactLaw {
+  double stiffness_n = 0.0;   // N/m, k_ne
+  double stiffness_t = 0.0;   // N/m, k_te
+  double friction = 0.0;      // mu
+  double damping_ratio = 0.0; // zeta from the restitution
+
+  // normal viscosity k_nv for a pair with effective mass m_eff (kg)
+  double viscosity(double m_eff) const;
+};
+
+// the rigid-body motion of one side of a contact
+struct BodyMotion {
+  Vec3 centre;
+  Vec3 velocity;
+  Vec3 angular_velocity;
+  Vec3 velocity_at(const Vec3& p) const { return velocity + angular_velocity.cross(p - centre); }
+};
+
+// what one contact point did this step
+struct PointForce {
+  Vec3 force_on_b = Vec3::Zero();  // N; a gets the opposite
+  double normal_force = 0.0;       // N, >= 0
+  double damping_force = 0.0;      // N, part of normal_force beyond the spring (may be < 0 when clamped)
+  double approach_speed = 0.0;     // m/s, delta_dot
+  double elastic_energy = 0.0;     // J stored in the normal and tangential springs
+  double friction_loss = 0.0;      // J dissipated by slip this step
+  bool slipping = false;
+};
+
+// Force at one contact point. tangential: the stored tangential spring force on b, carried
+// from the previous step; it is turned into the current tangent plane and updated in place.
+PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
+                               const BodyMotion& a, const BodyMotion& b, double dt,
+                               Vec3& tangential);
+
+}  // namespace pancake

@@ -1,0 +1,130 @@
+#include "core/contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pancake {
+
+ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const MassModel& mass,
+                           double width, std::optional<double> barrier_x, double parallel_cos)
+    : law_(law),
+      shape_(shape),
+      mass_(mass),
+      barrier_x_(barrier_x),
+      parallel_cos_(parallel_cos),
+      broad_(2.0 * shape.outer_radius(), width) {}
+
+void ContactStage::find_contacts(const FloeArrays& floes) {
+  broad_.find_pairs(floes.position, candidates_);
+  const std::size_t nc = candidates_.size();
+  candidate_geometry_.resize(nc);
+
+  // narrow phase: each candidate on its own, so threads cannot change the result
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < nc; ++k) {
+    const CandidatePair& p = candidates_[k];
+    if (floes.fixed[p.a] && floes.fixed[p.b]) {
+      candidate_geometry_[k].count = 0;
+      continue;
+    }
+    const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
+    const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
+                      floe_axis(floes.orientation[p.b]), shape_.r1};
+    candidate_geometry_[k] = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_);
+  }
+
+  active_.clear();
+  std::size_t k = 0;
+  const std::size_t n = floes.size();
+  // in slot order: a's floe contacts (sorted by b), then a's barrier contact
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (; k < nc && candidates_[k].a == a; ++k)
+      if (candidate_geometry_[k].count > 0)
+        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k]});
+    if (barrier_x_ && !floes.fixed[a] &&
+        floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
+      const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
+      ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
+      if (g.count > 0) active_.push_back({a, 0, true, 0.0, g});
+    }
+  }
+}
+
+namespace {
+
+bool key_less(std::uint32_t a1, std::uint32_t b1, std::uint32_t a2, std::uint32_t b2) {
+  return a1 < a2 || (a1 == a2 && b1 < b2);
+}
+
+// carry the stored tangential forces over a change in the number of points, keeping their sum
+void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_contact_points>& t) {
+  for (auto& v : t) v.setZero();
+  if (old.count == count) {
+    t = old.tangential;
+    return;
+  }
+  Vec3 sum = Vec3::Zero();
+  for (int i = 0; i < old.count; ++i) sum += old.tangential[i];
+  for (int i = 0; i < count; ++i) t[i] = sum / count;
+}
+
+}  // namespace
+
+void ContactStage::apply_forces(FloeArrays& floes, double dt) {
+  stats_ = ContactStepStats{};
+  next_history_.clear();
+  std::size_t h = 0;  // cursor into last step's history, which is sorted by ids
+
+  for (const Active& c : active_) {
+    const std::uint32_t id_a = floes.id[c.a];
+    const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
+
+    ContactRecord rec;
+    rec.id_a = id_a;
+    rec.id_b = id_b;
+    rec.count = static_cast<std::uint8_t>(c.geometry.count);
+    while (h < history_.size() && key_less(history_[h].id_a, history_[h].id_b, id_a, id_b)) ++h;
+    if (h < history_.size() && history_[h].id_a == id_a && history_[h].id_b == id_b)
+      remap_tangential(history_[h], c.geometry.count, rec.tangential);
+
+    const BodyMotion ma{floes.position[c.a], floes.velocity[c.a], floes.angular_velocity[c.a]};
+    BodyMotion mb{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    double m_eff = mass_.translational_mass;
+    if (!c.barrier) {
+      mb = {floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0), floes.velocity[c.b],
+            floes.angular_velocity[c.b]};
+      const bool fa = floes.fixed[c.a], fb = floes.fixed[c.b];
+      if (!fa && !fb) m_eff = 0.5 * mass_.translational_mass;
+    }
+    const double viscosity = law_.viscosity(m_eff);
+
+    for (int p = 0; p < c.geometry.count; ++p) {
+      const ContactPoint& cp = c.geometry.points[p];
+      const PointForce f = contact_point_force(law_, cp, viscosity, ma, mb, dt, rec.tangential[p]);
+      floes.force[c.a] -= f.force_on_b;
+      floes.torque[c.a] -= (cp.point - ma.centre).cross(f.force_on_b);
+      if (c.barrier) {
+        stats_.barrier_force += f.force_on_b.x();
+      } else {
+        floes.force[c.b] += f.force_on_b;
+        floes.torque[c.b] += (cp.point - mb.centre).cross(f.force_on_b);
+      }
+      const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
+      stats_.elastic_energy += f.elastic_energy;
+      stats_.damping_power += f.damping_force * f.approach_speed;
+      stats_.friction_loss += f.friction_loss;
+      stats_.abs_power += std::abs(f.force_on_b.dot(u));
+      if (cp.overlap > stats_.max_overlap) {
+        stats_.max_overlap = cp.overlap;
+        stats_.worst_a = id_a;
+        stats_.worst_b = id_b;
+      }
+    }
+    if (c.geometry.cores_intersect) ++stats_.interpenetrations;
+    ++stats_.contacts;
+    next_history_.push_back(rec);
+  }
+  history_.swap(next_history_);
+}
+
+}  // namespace pancake

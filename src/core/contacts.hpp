@@ -1,0 +1,79 @@
+// The contact stages of a step: find contacts (broad phase, then narrow phase for each
+// candidate) and contact forces (the contact law at every point, with the tangential spring
+// of each contact carried from step to step).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/broad_phase.hpp"
+#include "core/contact_law.hpp"
+#include "core/floe_shape.hpp"
+#include "core/integrate.hpp"
+#include "core/narrow_phase.hpp"
+#include "core/state.hpp"
+
+namespace pancake {
+
+inline constexpr std::uint32_t barrier_id = 0xFFFFFFFFu;
+
+// what a contact carries from one step to the next, keyed by the floe ids
+struct ContactRecord {
+  std::uint32_t id_a = 0;
+  std::uint32_t id_b = 0;  // barrier_id for the barrier
+  std::uint8_t count = 0;  // contact points last step
+  std::array<Vec3, max_contact_points> tangential{};  // N, stored spring force on b per point
+};
+
+// sums over the contacts of one step
+struct ContactStepStats {
+  std::size_t contacts = 0;           // touching pairs, barrier included
+  double barrier_force = 0.0;         // N, x-force the floes push on the barrier with
+  double elastic_energy = 0.0;        // J in the springs now
+  double damping_power = 0.0;         // W dissipated by the dashpots
+  double friction_loss = 0.0;         // J dissipated by slip this step
+  double abs_power = 0.0;             // W, sum of |F . u| over points (energy moving through contacts)
+  std::size_t interpenetrations = 0;  // pairs whose core disks intersect
+  double max_overlap = 0.0;           // m, largest overlap delta
+  std::uint32_t worst_a = 0, worst_b = 0;  // ids of the pair with the largest overlap
+};
+
+class ContactStage {
+ public:
+  // barrier_x: the wall's position, if the scene has one; parallel_cos: face-to-face threshold
+  ContactStage(const ContactLaw& law, const FloeShape& shape, const MassModel& mass, double width,
+               std::optional<double> barrier_x, double parallel_cos);
+
+  void find_contacts(const FloeArrays& floes);
+  // adds contact forces to floes.force/torque and updates the contact history
+  void apply_forces(FloeArrays& floes, double dt);
+
+  const ContactStepStats& stats() const { return stats_; }
+  const std::vector<ContactRecord>& history() const { return history_; }
+  void set_history(std::vector<ContactRecord> h) { history_ = std::move(h); }
+  const ContactLaw& law() const { return law_; }
+
+ private:
+  struct Active {
+    std::uint32_t a, b;  // slots; b unused for the barrier
+    bool barrier;
+    double shift_y;
+    ContactGeometry geometry;
+  };
+
+  ContactLaw law_;
+  FloeShape shape_;
+  MassModel mass_;
+  std::optional<double> barrier_x_;
+  double parallel_cos_;
+  BroadPhase broad_;
+  std::vector<CandidatePair> candidates_;
+  std::vector<ContactGeometry> candidate_geometry_;
+  std::vector<Active> active_;
+  std::vector<ContactRecord> history_, next_history_;
+  ContactStepStats stats_;
+};
+
+}  // namespace pancake

@@ -1,0 +1,87 @@
+#include "core/integrate.hpp"
+
+#include <cmath>
+
+namespace pancake {
+
+namespace {
+
+// Euler's equations, body frame: I dw/dt = T - w x (I w)
+Vec3 angular_acceleration(const Vec3& w, const Vec3& torque, const Vec3& inertia) {
+  const Vec3 iw = inertia.cwiseProduct(w);
+  return (torque - w.cross(iw)).cwiseQuotient(inertia);
+}
+
+Quat axis_angle(const Vec3& axis_unit, double angle) {
+  return Quat(Eigen::AngleAxisd(angle, axis_unit));
+}
+
+}  // namespace
+
+Quat cayley_step(const Vec3& body_rotation) {
+  // q(n+1) = q(n) (1 + a)/(1 - a) with a = rotation/4 as a pure quaternion
+  const Vec3 a = 0.25 * body_rotation;
+  const double a2 = a.squaredNorm();
+  const double s = 1.0 / (1.0 + a2);
+  return Quat((1.0 - a2) * s, 2.0 * a.x() * s, 2.0 * a.y() * s, 2.0 * a.z() * s);
+}
+
+Quat free_symmetric_rotation(const Quat& q, const Vec3& angular_momentum, const Vec3& inertia,
+                             double dt) {
+  const double l = angular_momentum.norm();
+  if (l == 0.0) return q;
+  const double ixx = inertia.x(), izz = inertia.z();
+  // spin about the body axis, with L's body-z component (constant in free motion)
+  const double lz_body = (q.conjugate() * angular_momentum).z();
+  const Quat spin = axis_angle(Vec3::UnitZ(), (1.0 / izz - 1.0 / ixx) * lz_body * dt);
+  const Quat precession = axis_angle(angular_momentum / l, l / ixx * dt);
+  return (precession * q * spin).normalized();
+}
+
+void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h) {
+  const double inv_m = 1.0 / mass.translational_mass;
+  const std::size_t n = floes.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (floes.fixed[i]) continue;
+    floes.velocity[i] += (h * inv_m) * floes.force[i];
+
+    const Quat& q = floes.orientation[i];
+    if (scheme == RotationScheme::walton_braun) {
+      // predictor-corrector on Euler's equations over the half step (body frame)
+      const Vec3 w = q.conjugate() * floes.angular_velocity[i];
+      const Vec3 t = q.conjugate() * floes.torque[i];
+      const Vec3 w_pred = w + h * angular_acceleration(w, t, mass.inertia);
+      const Vec3 w_new = w + h * angular_acceleration(0.5 * (w + w_pred), t, mass.inertia);
+      floes.angular_velocity[i] = q * w_new;
+    } else {
+      // world angular momentum takes the torque impulse
+      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
+      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * floes.torque[i];
+      floes.angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
+    }
+  }
+}
+
+void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
+  const std::size_t n = floes.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (floes.fixed[i]) continue;
+    floes.position[i] += dt * floes.velocity[i];
+
+    Quat& q = floes.orientation[i];
+    if (scheme == RotationScheme::walton_braun) {
+      // the body-frame angular velocity is carried through the turn; Euler's equations
+      // act in the kicks
+      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
+      q = (q * cayley_step(dt * w_body)).normalized();
+      floes.angular_velocity[i] = q * w_body;
+    } else {
+      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
+      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body);
+      q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
+      floes.angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
+    }
+  }
+}
+
+}  // namespace pancake

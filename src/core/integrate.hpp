@@ -1,0 +1,37 @@
+// Time integration: velocity Verlet (kick, drift, kick) for translation, and the rotation
+// schemes of SPEC §4 for orientation and angular velocity.
+//
+// walton-braun: the paper's. Euler's equations in the body frame advanced by a
+//   predictor-corrector in each half kick; the quaternion by the central difference
+//   q(n+1) - q(n) = dt/2 * Q((q(n) + q(n+1))/2) w(n+1/2), solved exactly (a Cayley step, which
+//   keeps |q| = 1).
+// symmetric-split: a symplectic splitting. Torque kicks the world angular momentum; between
+//   kicks the axisymmetric floe turns by its exact free motion (steady precession of the
+//   symmetry axis about L at |L|/Ixx, plus spin about the axis at (1/Izz - 1/Ixx) L_z).
+#pragma once
+
+#include "core/scene.hpp"
+#include "core/state.hpp"
+
+namespace pancake {
+
+struct MassModel {
+  double mass = 0.0;               // kg, true mass (gravity acts on it)
+  double translational_mass = 0.0; // kg, mass in the translational equations (with added mass)
+  Vec3 inertia{0, 0, 0};           // kg m^2, principal, body frame (Ixx = Iyy)
+};
+
+// v += h F / m and the rotational kick of the scheme; fixed floes stay still
+void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h);
+
+// x += dt v and the orientation advanced over dt with the half-step angular velocity
+void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
+
+// rotation quaternion for a body-frame rotation vector, central-difference (Cayley) form
+Quat cayley_step(const Vec3& body_rotation);
+
+// exact torque-free motion of an axisymmetric body over dt: returns the new orientation;
+// angular momentum L (world) is unchanged
+Quat free_symmetric_rotation(const Quat& q, const Vec3& angular_momentum, const Vec3& inertia, double dt);
+
+}  // namespace pancake

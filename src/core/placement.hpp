@@ -1,0 +1,36 @@
+// Initial placement of the random layer (floes.concentration): uniformly random,
+// non-overlapping, one layer, seeded.
+#pragma once
+
+#include <vector>
+
+#include "core/floe_shape.hpp"
+#include "core/scene.hpp"
+#include "core/vec.hpp"
+
+namespace pancake {
+
+// centres of a random layer filling the domain to floes.concentration, avoiding the floes
+// already placed; deterministic in run.seed
+std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
+                               const std::vector<Vec3>& existing);
+
+// a small, fast, fully specified generator (splitmix64), so that the same seed gives the same
+// layer on every platform and standard library
+class SeededRandom {
+ public:
+  explicit SeededRandom(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  // uniform in [0, 1)
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::uint64_t state_;
+};
+
+}  // namespace pancake

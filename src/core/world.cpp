@@ -1,0 +1,235 @@
+#include "core/world.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/effects/gravity.hpp"
+#include "core/errors.hpp"
+#include "core/placement.hpp"
+
+namespace pancake {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+ContactLaw contact_law_for(const ContactConfig& c) {
+  ContactLaw law;
+  law.stiffness_n = c.stiffness;
+  law.stiffness_t = c.tangential_ratio * c.stiffness;
+  law.friction = c.friction;
+  law.damping_ratio = damping_ratio_for_restitution(c.restitution);
+  return law;
+}
+
+}  // namespace
+
+MassModel mass_model_for(const Scene& scene, const FloeShape& shape) {
+  MassModel m;
+  m.mass = shape.mass;
+  m.translational_mass = shape.mass * (1.0 + (scene.added_mass ? scene.added_mass->coefficient : 0.0));
+  m.inertia = shape.inertia;
+  return m;
+}
+
+TimeStepInfo time_step_for(const Scene& scene, const FloeShape& shape, const MassModel& mass) {
+  TimeStepInfo info;
+  if (scene.contact) {
+    const ContactLaw law = contact_law_for(*scene.contact);
+    const double k = law.stiffness_n;
+    // head-on pair: effective mass m/2 (with added mass)
+    const double m_pair = 0.5 * mass.translational_mass;
+    info.contact_period =
+        contact_duration_for_damping_ratio(law.damping_ratio) * std::sqrt(m_pair / k);
+    // stiffest mode: a face contact at the rim couples translation and tilt of both floes,
+    // inverse effective mass 2/m + 2 R^2/Ixx; central differences with damping ratio zeta
+    // are stable for dt < 2/omega (sqrt(1 + zeta^2) - zeta)
+    const double r = shape.outer_radius();
+    const double w = 2.0 / mass.translational_mass + 2.0 * r * r / mass.inertia.x();
+    const double omega = std::sqrt(k * w);
+    const double c = law.viscosity(m_pair);
+    const double zeta = c * std::sqrt(w / k) / 2.0;
+    info.critical = 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+  }
+  if (scene.run.dt) {
+    info.automatic = false;
+    info.chosen = *scene.run.dt;
+    if (info.critical > 0.0 && info.chosen >= info.critical) {
+      std::ostringstream msg;
+      msg << "run.dt: " << info.chosen << " s is past the stability limit " << info.critical
+          << " s of the contact stiffness and damping (contact period " << info.contact_period
+          << " s); use a smaller dt or leave it out to choose " << info.contact_period * auto_dt_fraction
+          << " s";
+      throw InputError(msg.str());
+    }
+  } else if (info.contact_period > 0.0) {
+    info.chosen = info.contact_period * auto_dt_fraction;
+  } else {
+    // nothing stiff in the scene: resolve the output interval
+    info.chosen = std::min(0.01, scene.output.series_interval / 10.0);
+  }
+  return info;
+}
+
+World::World(const Scene& scene)
+    : scene_(scene),
+      shape_(make_floe_shape(scene.floes.diameter, scene.floes.thickness, scene.floes.density)),
+      mass_(mass_model_for(scene, shape_)),
+      dt_(time_step_for(scene, shape_, mass_)) {
+  // floes: placed ones first, in file order, then the generated layer
+  for (const FloePlacement& p : scene.floes.place) {
+    const Quat q = Quat::FromTwoVectors(Vec3::UnitZ(), to_vec(p.normal).normalized());
+    floes_.push_back(next_id_++, to_vec(p.position), q, to_vec(p.velocity), to_vec(p.angular_velocity),
+                     p.fixed);
+  }
+  if (scene.floes.concentration) {
+    const auto centres = random_layer(scene, shape_, floes_.position);
+    for (const Vec3& c : centres)
+      floes_.push_back(next_id_++, c, Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+  }
+  for (auto& p : floes_.position) p.y() = wrap_periodic(p.y(), scene.domain.width);
+
+  if (scene.contact) {
+    std::optional<double> barrier;
+    if (scene.barrier) barrier = scene.barrier->position;
+    contacts_ = std::make_unique<ContactStage>(contact_law_for(*scene.contact), shape_, mass_,
+                                               scene.domain.width, barrier, face_parallel_cos);
+  }
+  if (scene.gravity) effects_.push_back(std::make_unique<Gravity>(scene.gravity->g));
+  for (const auto& e : effects_) times_.effects.emplace_back(e->name(), 0.0);
+
+  compute_forces();
+  ledger_.kinetic = kinetic_energy();
+  ledger_.potential = potential_energy();
+  ledger_.elastic = contacts_ ? contacts_->stats().elastic_energy : 0.0;
+  ledger_.initial_total = ledger_.total();
+  previous_damping_power_ = contacts_ ? contacts_->stats().damping_power : 0.0;
+  previous_potential_ = ledger_.potential;
+}
+
+void World::step() {
+  integrate_positions();
+  apply_boundaries();
+  compute_forces();
+  integrate_velocities();
+  update_ledger();
+  time_ += dt_.chosen;
+  ++steps_;
+}
+
+void World::compute_forces() {
+  find_contacts();
+  clear_forces();
+  contact_forces();
+  apply_effects();
+}
+
+void World::integrate_positions() {
+  const auto t0 = Clock::now();
+  kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
+  drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
+  times_.integrate += seconds_since(t0);
+}
+
+void World::integrate_velocities() {
+  const auto t0 = Clock::now();
+  kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
+  times_.integrate += seconds_since(t0);
+}
+
+void World::apply_boundaries() {
+  const auto t0 = Clock::now();
+  // periodic seam in y
+  const double w = scene_.domain.width;
+  for (auto& p : floes_.position)
+    if (p.y() < 0.0 || p.y() >= w) p.y() = wrap_periodic(p.y(), w);
+  times_.boundaries += seconds_since(t0);
+}
+
+void World::find_contacts() {
+  if (!contacts_) return;
+  const auto t0 = Clock::now();
+  contacts_->find_contacts(floes_);
+  times_.find_contacts += seconds_since(t0);
+}
+
+void World::clear_forces() {
+  for (auto& f : floes_.force) f.setZero();
+  for (auto& t : floes_.torque) t.setZero();
+}
+
+void World::contact_forces() {
+  if (!contacts_) return;
+  const auto t0 = Clock::now();
+  contacts_->apply_forces(floes_, dt_.chosen);
+  times_.contact_forces += seconds_since(t0);
+}
+
+void World::apply_effects() {
+  const EffectContext ctx{time_ + dt_.chosen, dt_.chosen, &mass_};
+  for (std::size_t e = 0; e < effects_.size(); ++e) {
+    const auto t0 = Clock::now();
+    effects_[e]->apply(ctx, floes_);
+    times_.effects[e].second += seconds_since(t0);
+  }
+}
+
+double World::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    if (floes_.fixed[i]) continue;
+    const Vec3 w_body = floes_.orientation[i].conjugate() * floes_.angular_velocity[i];
+    e += 0.5 * mass_.translational_mass * floes_.velocity[i].squaredNorm() +
+         0.5 * w_body.dot(mass_.inertia.cwiseProduct(w_body));
+  }
+  return e;
+}
+
+double World::potential_energy() const {
+  double e = 0.0;
+  for (const auto& eff : effects_) e += eff->potential_energy(floes_, mass_);
+  return e;
+}
+
+void World::update_ledger() {
+  const auto t0 = Clock::now();
+  const double dt = dt_.chosen;
+  ledger_.kinetic = kinetic_energy();
+  ledger_.potential = potential_energy();
+  ledger_.flowed += std::abs(ledger_.potential - previous_potential_);
+  previous_potential_ = ledger_.potential;
+  if (contacts_) {
+    const ContactStepStats& s = contacts_->stats();
+    ledger_.elastic = s.elastic_energy;
+    // dashpot power by the trapezoidal rule between force evaluations
+    ledger_.dissipated_normal += 0.5 * dt * (previous_damping_power_ + s.damping_power);
+    previous_damping_power_ = s.damping_power;
+    ledger_.dissipated_friction += s.friction_loss;
+    ledger_.flowed += dt * s.abs_power;
+  }
+  times_.ledger += seconds_since(t0);
+}
+
+World::Snapshot World::save() const {
+  return {time_,    steps_,  next_id_, floes_, ledger_, contacts_ ? contacts_->history() : std::vector<ContactRecord>{},
+          previous_damping_power_};
+}
+
+void World::restore(const Snapshot& s) {
+  time_ = s.time;
+  steps_ = s.steps;
+  next_id_ = s.next_id;
+  floes_ = s.floes;
+  ledger_ = s.ledger;
+  previous_damping_power_ = s.previous_damping_power;
+  previous_potential_ = ledger_.potential;
+  // forces and torques of the saved step travel with the floes: nothing is recomputed, so a
+  // resumed run continues bit for bit
+  if (contacts_) contacts_->set_history(s.contact_history);
+}
+
+}  // namespace pancake

@@ -1,0 +1,112 @@
+// The simulated world and its step. One step reads as a table of contents:
+// integrate positions, boundaries, find contacts, clear forces, contact forces, effects,
+// integrate velocities, energy ledger.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/contacts.hpp"
+#include "core/effects/effect.hpp"
+#include "core/floe_shape.hpp"
+#include "core/integrate.hpp"
+#include "core/ledger.hpp"
+#include "core/scene.hpp"
+#include "core/state.hpp"
+
+namespace pancake {
+
+// where the time of a run went, per stage and per effect (seconds of wall time)
+struct StageTimes {
+  double integrate = 0.0, boundaries = 0.0, find_contacts = 0.0, contact_forces = 0.0,
+         ledger = 0.0;
+  std::vector<std::pair<std::string, double>> effects;
+};
+
+// time step limits derived from the scene (SPEC §4)
+struct TimeStepInfo {
+  double contact_period = 0.0;  // s, duration of a head-on floe-floe collision
+  double critical = 0.0;        // s, stability limit of the explicit scheme
+  double chosen = 0.0;          // s, the step that will be used
+  bool automatic = true;        // chosen from the contact period (no run.dt)
+};
+
+// contact period, stability limit and the step a scene will run with; throws InputError for
+// a run.dt past the limit
+TimeStepInfo time_step_for(const Scene& scene, const FloeShape& shape, const MassModel& mass);
+MassModel mass_model_for(const Scene& scene, const FloeShape& shape);
+
+// fraction of the contact period used as the automatic step
+inline constexpr double auto_dt_fraction = 1.0 / 50.0;
+// |cos| of the angle between floe axes above which faces count as parallel (8 degrees)
+inline constexpr double face_parallel_cos = 0.990268068741570;
+
+class World {
+ public:
+  explicit World(const Scene& scene);
+
+  void step();
+
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  double dt() const { return dt_.chosen; }
+  const TimeStepInfo& time_step() const { return dt_; }
+  const FloeArrays& floes() const { return floes_; }
+  const FloeShape& shape() const { return shape_; }
+  const MassModel& mass() const { return mass_; }
+  const EnergyLedger& ledger() const { return ledger_; }
+  const Scene& scene() const { return scene_; }
+  const StageTimes& stage_times() const { return times_; }
+  // contacts of the last step (empty without [contact])
+  const ContactStepStats* contact_stats() const { return contacts_ ? &contacts_->stats() : nullptr; }
+  double barrier_force() const { return contacts_ ? contacts_->stats().barrier_force : 0.0; }
+
+  // for checkpoints: everything the next step depends on
+  struct Snapshot {
+    double time;
+    std::uint64_t steps;
+    std::uint32_t next_id;
+    FloeArrays floes;
+    EnergyLedger ledger;
+    std::vector<ContactRecord> contact_history;
+    double previous_damping_power;
+  };
+  Snapshot save() const;
+  void restore(const Snapshot& s);
+
+ private:
+  void integrate_positions();
+  void apply_boundaries();
+  void find_contacts();
+  void clear_forces();
+  void contact_forces();
+  void apply_effects();
+  void integrate_velocities();
+  void update_ledger();
+  void compute_forces();  // find contacts, clear, contact forces, effects
+
+  double kinetic_energy() const;
+  double potential_energy() const;
+
+  Scene scene_;
+  FloeShape shape_;
+  MassModel mass_;
+  TimeStepInfo dt_;
+  FloeArrays floes_;
+  std::uint32_t next_id_ = 0;
+  std::unique_ptr<ContactStage> contacts_;
+  std::vector<std::unique_ptr<Effect>> effects_;
+  EnergyLedger ledger_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double previous_damping_power_ = 0.0;
+  double previous_potential_ = 0.0;
+  StageTimes times_;
+};
+
+}  // namespace pancake

@@ -1,0 +1,13 @@
+// Files written whole or not at all: a temporary name in the same folder, flushed, then
+// renamed over the target, so a crash never leaves a truncated file that looks complete.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+namespace pancake {
+
+// throws std::runtime_error naming the path and the OS reason
+void write_file_atomic(const std::filesystem::path& path, std::string_view contents);
+
+}  // namespace pancake

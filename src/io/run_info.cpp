@@ -1,0 +1,61 @@
+#include "io/run_info.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/json.hpp"
+
+namespace pancake {
+
+std::string run_json(const World& world, const RunInfo& info) {
+  const Scene& s = world.scene();
+  const FloeShape& f = world.shape();
+  JsonWriter j;
+  j.begin_object();
+  j.field("version", PANCAKE_VERSION);
+  j.begin_object("scene").field("path", s.path).field("sha256", s.sha256).end_object();
+  j.field("seed", static_cast<unsigned long long>(s.run.seed));
+  j.field("dt", world.dt());
+  j.field("dt_automatic", world.time_step().automatic ? "yes" : "no");
+  j.field("steps", static_cast<unsigned long long>(world.steps()));
+  j.field("sim_time", world.time());
+  j.field("duration", s.run.duration);
+  j.field("wall_seconds", info.wall_seconds);
+  j.field("floe_steps", static_cast<unsigned long long>(info.floe_steps));
+  j.field("floe_steps_per_second",
+          info.wall_seconds > 0.0 ? static_cast<double>(info.floe_steps) / info.wall_seconds : 0.0);
+  j.field("threads", info.threads);
+  j.field("rotation", to_string(s.run.rotation));
+  j.field("effects", s.effect_names());
+  j.field("floes", static_cast<unsigned long long>(world.floes().size()));
+  j.begin_object("floe")
+      .field("r1", f.r1)
+      .field("r2", f.r2)
+      .field("volume", f.volume)
+      .field("mass", f.mass)
+      .field("inertia", std::vector<double>{f.inertia.x(), f.inertia.y(), f.inertia.z()})
+      .end_object();
+  const TimeStepInfo& t = world.time_step();
+  j.begin_object("time_step")
+      .field("contact_period", t.contact_period)
+      .field("stability_limit", t.critical)
+      .end_object();
+  const EnergyLedger& l = world.ledger();
+  j.begin_object("energy")
+      .field("kinetic", l.kinetic)
+      .field("potential", l.potential)
+      .field("elastic", l.elastic)
+      .field("dissipated_normal", l.dissipated_normal)
+      .field("dissipated_friction", l.dissipated_friction)
+      .field("work_buoyancy", l.work_buoyancy)
+      .field("work_drag", l.work_drag)
+      .field("energy_error", l.relative_error())
+      .end_object();
+  j.field("status", info.status);
+  j.end_object();
+  return j.str();
+}
+
+void write_run_json(const std::filesystem::path& run_dir, const World& world, const RunInfo& info) {
+  write_file_atomic(run_dir / "run.json", run_json(world, info));
+}
+
+}  // namespace pancake

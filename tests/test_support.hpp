@@ -1,0 +1,38 @@
+// Shared helpers for the test suites: temporary folders, scene files, running the binary.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace pancake::testing {
+
+// a fresh, empty folder under the system temp dir, removed when the object dies
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag = "pancake-test");
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// writes text to a file (creating parent folders) and returns its path
+std::filesystem::path write_file(const std::filesystem::path& path, const std::string& text);
+std::string read_file(const std::filesystem::path& path);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// runs the pancake executable with the given arguments (a shell-quoted string)
+CommandResult run_pancake(const std::string& args);
+
+// runs an arbitrary shell command line
+CommandResult run_command(const std::string& command_line);
+
+}  // namespace pancake::testing
