@@ -87,7 +87,7 @@ double ContactLaw::viscosity(double m_eff) const {
 
 PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
                                const BodyMotion& a, const BodyMotion& b, double dt,
-                               Vec3& tangential) {
+                               bool new_contact, Vec3& tangential) {
   PointForce out;
   const Vec3& n = cp.normal;
   const double kn = cp.weight * law.stiffness_n;
@@ -105,7 +105,14 @@ PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, do
   }
 
   const double elastic = kn * cp.overlap;
-  const double fn = std::max(0.0, elastic - cp.weight * viscosity * un);
+  double damping = -cp.weight * viscosity * un;
+  if (new_contact && un < 0.0) {
+    // the force of this step stands for [t - dt/2, t + dt/2]; the contact began delta/|u_n|
+    // ago, perhaps before t - dt/2 where the last step gave no force: weight by the time in
+    // contact over dt (between 1/2 and 3/2), which makes the damping impulse right
+    damping *= (cp.overlap / (-un) + 0.5 * dt) / dt;
+  }
+  const double fn = std::max(0.0, elastic + damping);
   out.normal_force = fn;
   out.damping_force = fn - elastic;
 
@@ -116,7 +123,9 @@ PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, do
   if (in_plane > 0.0) tangential *= old_mag / in_plane;
 
   if (kt > 0.0) {
-    const Vec3 ut = u - un * n;
+    // the spring stretches by the tangential displacement over the step just taken
+    const Vec3 u_step = b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point);
+    const Vec3 ut = u_step - u_step.dot(n) * n;
     // the spring resists the slip of b relative to a
     tangential -= kt * dt * ut;
     const double cap = law.friction * fn;

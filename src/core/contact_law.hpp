@@ -34,9 +34,14 @@ struct ContactLaw {
 // the rigid-body motion of one side of a contact
 struct BodyMotion {
   Vec3 centre;
-  Vec3 velocity;
-  Vec3 angular_velocity;
+  Vec3 velocity;          // m/s at the force evaluation (for the dashpot)
+  Vec3 angular_velocity;  // rad/s, world
+  Vec3 step_velocity;     // m/s over the step just taken (for the tangential spring)
+  Vec3 step_angular_velocity;
   Vec3 velocity_at(const Vec3& p) const { return velocity + angular_velocity.cross(p - centre); }
+  Vec3 step_velocity_at(const Vec3& p) const {
+    return step_velocity + step_angular_velocity.cross(p - centre);
+  }
 };
 
 // what one contact point did this step
@@ -52,8 +57,12 @@ struct PointForce {
 
 // Force at one contact point. tangential: the stored tangential spring force on b, carried
 // from the previous step; it is turned into the current tangent plane and updated in place.
+// new_contact: the point was not touching at the previous force evaluation. The dashpot
+// force jumps to c delta_dot when a contact starts, so in its first step it is weighted by the
+// part of the step the contact has existed (delta / delta_dot + dt/2, of dt), which removes
+// the O(dt) error in the impulse that the start time between steps would otherwise cause.
 PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
                                const BodyMotion& a, const BodyMotion& b, double dt,
-                               Vec3& tangential);
+                               bool new_contact, Vec3& tangential);
 
 }  // namespace pancake

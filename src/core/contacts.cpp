@@ -70,9 +70,11 @@ void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_
 
 }  // namespace
 
-void ContactStage::apply_forces(FloeArrays& floes, double dt) {
+void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
+                                const std::vector<Vec3>& angular_velocity, double dt) {
   stats_ = ContactStepStats{};
   next_history_.clear();
+  damped_.clear();
   std::size_t h = 0;  // cursor into last step's history, which is sorted by ids
 
   for (const Active& c : active_) {
@@ -84,15 +86,20 @@ void ContactStage::apply_forces(FloeArrays& floes, double dt) {
     rec.id_b = id_b;
     rec.count = static_cast<std::uint8_t>(c.geometry.count);
     while (h < history_.size() && key_less(history_[h].id_a, history_[h].id_b, id_a, id_b)) ++h;
-    if (h < history_.size() && history_[h].id_a == id_a && history_[h].id_b == id_b)
+    std::uint8_t was_touching = 0;
+    if (h < history_.size() && history_[h].id_a == id_a && history_[h].id_b == id_b) {
       remap_tangential(history_[h], c.geometry.count, rec.tangential);
+      // a change of point layout keeps the contact, not its points
+      was_touching = history_[h].count == c.geometry.count ? history_[h].touching : 0xFF;
+    }
 
-    const BodyMotion ma{floes.position[c.a], floes.velocity[c.a], floes.angular_velocity[c.a]};
-    BodyMotion mb{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    const BodyMotion ma{floes.position[c.a], velocity[c.a], angular_velocity[c.a], floes.velocity[c.a],
+                        floes.angular_velocity[c.a]};
+    BodyMotion mb{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
     double m_eff = mass_.translational_mass;
     if (!c.barrier) {
-      mb = {floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0), floes.velocity[c.b],
-            floes.angular_velocity[c.b]};
+      mb = {floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0), velocity[c.b], angular_velocity[c.b],
+            floes.velocity[c.b], floes.angular_velocity[c.b]};
       const bool fa = floes.fixed[c.a], fb = floes.fixed[c.b];
       if (!fa && !fb) m_eff = 0.5 * mass_.translational_mass;
     }
@@ -100,7 +107,10 @@ void ContactStage::apply_forces(FloeArrays& floes, double dt) {
 
     for (int p = 0; p < c.geometry.count; ++p) {
       const ContactPoint& cp = c.geometry.points[p];
-      const PointForce f = contact_point_force(law_, cp, viscosity, ma, mb, dt, rec.tangential[p]);
+      const bool new_point = !(was_touching & (1u << p));
+      const PointForce f =
+          contact_point_force(law_, cp, viscosity, ma, mb, dt, new_point, rec.tangential[p]);
+      if (cp.overlap > 0.0) rec.touching |= static_cast<std::uint8_t>(1u << p);
       floes.force[c.a] -= f.force_on_b;
       floes.torque[c.a] -= (cp.point - ma.centre).cross(f.force_on_b);
       if (c.barrier) {
@@ -112,6 +122,8 @@ void ContactStage::apply_forces(FloeArrays& floes, double dt) {
       const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
       stats_.elastic_energy += f.elastic_energy;
       stats_.damping_power += f.damping_force * f.approach_speed;
+      if (f.damping_force != 0.0)
+        damped_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, f.damping_force});
       stats_.friction_loss += f.friction_loss;
       stats_.abs_power += std::abs(f.force_on_b.dot(u));
       if (cp.overlap > stats_.max_overlap) {
@@ -125,6 +137,20 @@ void ContactStage::apply_forces(FloeArrays& floes, double dt) {
     next_history_.push_back(rec);
   }
   history_.swap(next_history_);
+}
+
+double ContactStage::damping_power(const FloeArrays& floes) const {
+  double p = 0.0;
+  for (const DampedPoint& d : damped_) {
+    const Vec3 ua = floes.velocity[d.a] + floes.angular_velocity[d.a].cross(d.point - floes.position[d.a]);
+    Vec3 ub = Vec3::Zero();
+    if (!d.barrier) {
+      const Vec3 cb = floes.position[d.b] + Vec3(0.0, d.shift_y, 0.0);
+      ub = floes.velocity[d.b] + floes.angular_velocity[d.b].cross(d.point - cb);
+    }
+    p += d.damping_force * (-(ub - ua).dot(d.normal));
+  }
+  return p;
 }
 
 }  // namespace pancake

@@ -24,7 +24,9 @@ struct ContactRecord {
   std::uint32_t id_a = 0;
   std::uint32_t id_b = 0;  // barrier_id for the barrier
   std::uint8_t count = 0;  // contact points last step
-  std::array<Vec3, max_contact_points> tangential{};  // N, stored spring force on b per point
+  std::uint8_t touching = 0;  // bit p: point p had a positive overlap last step
+  // N, stored spring force on b per point (Eigen does not zero on construction: we do)
+  std::array<Vec3, max_contact_points> tangential{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
 };
 
 // sums over the contacts of one step
@@ -47,8 +49,15 @@ class ContactStage {
                std::optional<double> barrier_x, double parallel_cos);
 
   void find_contacts(const FloeArrays& floes);
-  // adds contact forces to floes.force/torque and updates the contact history
-  void apply_forces(FloeArrays& floes, double dt);
+  // adds contact forces to floes.force/torque and updates the contact history; velocity and
+  // angular_velocity are the floes' velocities at the time of the force evaluation
+  void apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
+                    const std::vector<Vec3>& angular_velocity, double dt);
+
+  // dashpot power (W) with the floes' velocities as they are now: after the step's last kick
+  // this is the velocity the dashpot force worked against, which closes the ledger an order
+  // better than the predicted velocity the force was computed with
+  double damping_power(const FloeArrays& floes) const;
 
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }
@@ -72,6 +81,14 @@ class ContactStage {
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;
+  struct DampedPoint {
+    std::uint32_t a, b;
+    bool barrier;
+    double shift_y;
+    Vec3 point, normal;
+    double damping_force;
+  };
+  std::vector<DampedPoint> damped_;
   std::vector<ContactRecord> history_, next_history_;
   ContactStepStats stats_;
 };

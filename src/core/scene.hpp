@@ -49,7 +49,7 @@ struct FloesConfig {
   double diameter = 1.0;    // m, d = 2 (R1 + R2), >= thickness
   double thickness = 0.167; // m, h = 2 R2, > 0
   double density = 900.0;   // kg/m^3, > 0
-  std::optional<double> concentration;  // areal concentration of a random layer, in (0, 0.547)
+  std::optional<double> concentration;  // areal concentration of a random layer, in (0, 0.547]
   std::vector<FloePlacement> place;     // explicit floes, ids 0.. in file order
 };
 
@@ -91,8 +91,8 @@ struct BarrierConfig {
 };
 
 struct InflowConfig {
-  double concentration = 0.5;  // target areal concentration in the zone
-  double zone = 10.0;          // m from x = 0
+  double concentration = 0.5;  // target areal concentration in the zone, in (0, 0.547]
+  double zone = 10.0;          // m from x = 0, in (0, domain.length)
 };
 
 struct OutputConfig {

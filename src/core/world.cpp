@@ -107,7 +107,6 @@ World::World(const Scene& scene)
   ledger_.potential = potential_energy();
   ledger_.elastic = contacts_ ? contacts_->stats().elastic_energy : 0.0;
   ledger_.initial_total = ledger_.total();
-  previous_damping_power_ = contacts_ ? contacts_->stats().damping_power : 0.0;
   previous_potential_ = ledger_.potential;
 }
 
@@ -123,6 +122,7 @@ void World::step() {
 
 void World::compute_forces() {
   find_contacts();
+  predict_velocities();
   clear_forces();
   contact_forces();
   apply_effects();
@@ -157,6 +157,31 @@ void World::find_contacts() {
   times_.find_contacts += seconds_since(t0);
 }
 
+void World::predict_velocities() {
+  // Velocity Verlet knows v(n+1/2) when forces at n+1 are due; the dashpot and drag need
+  // v(n+1). Half a kick with the last forces predicts it to second order.
+  const auto t0 = Clock::now();
+  const std::size_t n = floes_.size();
+  predicted_velocity_.resize(n);
+  predicted_angular_velocity_.resize(n);
+  const double h = 0.5 * dt_.chosen;
+  const double inv_m = 1.0 / mass_.translational_mass;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (floes_.fixed[i]) {
+      predicted_velocity_[i].setZero();
+      predicted_angular_velocity_[i].setZero();
+      continue;
+    }
+    predicted_velocity_[i] = floes_.velocity[i] + (h * inv_m) * floes_.force[i];
+    const Quat& q = floes_.orientation[i];
+    const Vec3 w = q.conjugate() * floes_.angular_velocity[i];
+    const Vec3 t = q.conjugate() * floes_.torque[i];
+    const Vec3 alpha = (t - w.cross(mass_.inertia.cwiseProduct(w))).cwiseQuotient(mass_.inertia);
+    predicted_angular_velocity_[i] = floes_.angular_velocity[i] + h * (q * alpha);
+  }
+  times_.integrate += seconds_since(t0);
+}
+
 void World::clear_forces() {
   for (auto& f : floes_.force) f.setZero();
   for (auto& t : floes_.torque) t.setZero();
@@ -165,7 +190,7 @@ void World::clear_forces() {
 void World::contact_forces() {
   if (!contacts_) return;
   const auto t0 = Clock::now();
-  contacts_->apply_forces(floes_, dt_.chosen);
+  contacts_->apply_forces(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen);
   times_.contact_forces += seconds_since(t0);
 }
 
@@ -205,9 +230,8 @@ void World::update_ledger() {
   if (contacts_) {
     const ContactStepStats& s = contacts_->stats();
     ledger_.elastic = s.elastic_energy;
-    // dashpot power by the trapezoidal rule between force evaluations
-    ledger_.dissipated_normal += 0.5 * dt * (previous_damping_power_ + s.damping_power);
-    previous_damping_power_ = s.damping_power;
+    // each force evaluation stands for the span [t - dt/2, t + dt/2] (as in the kicks)
+    ledger_.dissipated_normal += dt * contacts_->damping_power(floes_);
     ledger_.dissipated_friction += s.friction_loss;
     ledger_.flowed += dt * s.abs_power;
   }
@@ -215,8 +239,7 @@ void World::update_ledger() {
 }
 
 World::Snapshot World::save() const {
-  return {time_,    steps_,  next_id_, floes_, ledger_, contacts_ ? contacts_->history() : std::vector<ContactRecord>{},
-          previous_damping_power_};
+  return {time_,    steps_,  next_id_, floes_, ledger_, contacts_ ? contacts_->history() : std::vector<ContactRecord>{}};
 }
 
 void World::restore(const Snapshot& s) {
@@ -225,7 +248,6 @@ void World::restore(const Snapshot& s) {
   next_id_ = s.next_id;
   floes_ = s.floes;
   ledger_ = s.ledger;
-  previous_damping_power_ = s.previous_damping_power;
   previous_potential_ = ledger_.potential;
   // forces and torques of the saved step travel with the floes: nothing is recomputed, so a
   // resumed run continues bit for bit

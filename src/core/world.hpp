@@ -74,7 +74,6 @@ class World {
     FloeArrays floes;
     EnergyLedger ledger;
     std::vector<ContactRecord> contact_history;
-    double previous_damping_power;
   };
   Snapshot save() const;
   void restore(const Snapshot& s);
@@ -83,6 +82,7 @@ class World {
   void integrate_positions();
   void apply_boundaries();
   void find_contacts();
+  void predict_velocities();
   void clear_forces();
   void contact_forces();
   void apply_effects();
@@ -104,8 +104,9 @@ class World {
   EnergyLedger ledger_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
-  double previous_damping_power_ = 0.0;
   double previous_potential_ = 0.0;
+  // velocities at the force evaluation, predicted from the half step with the last forces
+  std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;
   StageTimes times_;
 };
 

@@ -37,7 +37,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if (::close(fd) != 0) {
     ::unlink(tmp.c_str());
     fail("flush", tmp);
   }

@@ -1,5 +1,7 @@
 // Files written whole or not at all: a temporary name in the same folder, flushed, then
-// renamed over the target, so a crash never leaves a truncated file that looks complete.
+// renamed over the target, so a crash of the program (kill -9 included) never leaves a
+// truncated file that looks complete. No fsync: that would guard against power loss too, at
+// a cost per snapshot that runs with many snapshots do not want.
 #pragma once
 
 #include <filesystem>

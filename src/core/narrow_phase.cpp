@@ -1,0 +1,469 @@
+#include "core/narrow_phase.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pancake {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// below this |axis_a x axis_b| two disks are treated as parallel; the closed form then errs
+// by at most r1 * 1e-12
+constexpr double parallel_sin = 1e-12;
+
+// a deterministic unit vector perpendicular to the unit vector n
+Vec3 any_perpendicular(const Vec3& n) {
+  const Vec3 m = n.cwiseAbs();
+  const Vec3 least = m.x() <= m.y() && m.x() <= m.z() ? Vec3::UnitX()
+                     : m.y() <= m.z()                 ? Vec3::UnitY()
+                                                      : Vec3::UnitZ();
+  return n.cross(least).normalized();
+}
+
+// unit part of v perpendicular to the unit vector n; any perpendicular when v is along n.
+// n x (v x n) rather than v - (v.n) n: for v nearly along n the latter leaves a component
+// along n far above round-off, which would lift rim points off their plane.
+Vec3 perpendicular_unit(const Vec3& v, const Vec3& n) {
+  const Vec3 w = n.cross(v.cross(n));
+  const double len = w.norm();
+  return len > 1e-9 * v.norm() && len > 0.0 ? Vec3(w / len) : any_perpendicular(n);
+}
+
+// ---- rim of one disk against the other filled disk ----
+
+struct RimPoint {
+  double d2;     // squared distance from the rim point to the other disk
+  double slope;  // half the derivative of d2 along the rim angle
+  Vec3 p;        // rim point
+  Vec3 q;        // closest point of the other disk
+};
+
+struct Rim {
+  Vec3 centre, u, v;  // rim point at angle t: centre + r (cos t u + sin t v)
+  double r;
+};
+
+RimPoint rim_point(const Rim& rim, double cs, double sn, const CoreDisk& other) {
+  const Vec3 p = rim.centre + rim.r * (cs * rim.u + sn * rim.v);
+  const Vec3 q = point_disk_closest(p, other);
+  const Vec3 diff = p - q;
+  // squared distance to a convex set is C1 with gradient 2 (p - q): d2' = 2 (p - q) . dp/dt
+  const Vec3 tangent = rim.r * (cs * rim.v - sn * rim.u);
+  return {diff.squaredNorm(), diff.dot(tangent), p, q};
+}
+
+// 16 angles: fine enough that each local minimum of the rim distance gets its own bracket
+constexpr int rim_samples = 16;
+constexpr double rim_step = 2.0 * pi / rim_samples;
+struct AngleTable {
+  std::array<double, rim_samples> cs{}, sn{};
+  AngleTable() {
+    for (int i = 0; i < rim_samples; ++i) {
+      cs[i] = std::cos(i * rim_step);
+      sn[i] = std::sin(i * rim_step);
+    }
+  }
+};
+const AngleTable& angles() {
+  static const AngleTable table;
+  return table;
+}
+
+// local minimum of d2 between angles lo (slope < 0) and hi (slope >= 0): the root of the
+// slope by the Illinois variant of regula falsi, which keeps the bracket and converges
+// superlinearly even where the slope has a kink (the rim point crossing the other rim)
+RimPoint refine_rim(const Rim& rim, const CoreDisk& other, double lo, RimPoint at_lo, double hi,
+                    RimPoint at_hi) {
+  RimPoint best = at_lo.d2 < at_hi.d2 ? at_lo : at_hi;
+  if (at_hi.slope == 0.0) return at_hi;
+  double g_lo = at_lo.slope, g_hi = at_hi.slope;
+  const double tol = 1e-13 / rim.r;  // angle for 1e-13 m along the rim
+  int side = 0;
+  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+    double t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+    const RimPoint s = rim_point(rim, std::cos(t), std::sin(t), other);
+    if (s.d2 < best.d2) best = s;
+    if (s.slope == 0.0) break;
+    if (s.slope < 0.0) {
+      lo = t;
+      g_lo = s.slope;
+      if (side == -1) g_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = t;
+      g_hi = s.slope;
+      if (side == +1) g_lo *= 0.5;
+      side = +1;
+    }
+  }
+  return best;
+}
+
+// the local minimum next to the rim's first direction, when one step either side brackets it
+bool rim_near_start(const Rim& rim, const CoreDisk& other, RimPoint& out) {
+  const AngleTable& t = angles();
+  const RimPoint start = rim_point(rim, 1.0, 0.0, other);
+  if (start.slope < 0.0) {
+    const RimPoint next = rim_point(rim, t.cs[1], t.sn[1], other);
+    if (next.slope < 0.0) return false;
+    out = refine_rim(rim, other, 0.0, start, rim_step, next);
+  } else {
+    const RimPoint prev = rim_point(rim, t.cs[1], -t.sn[1], other);
+    if (prev.slope >= 0.0) return false;
+    out = refine_rim(rim, other, -rim_step, prev, 0.0, start);
+  }
+  return true;
+}
+
+// closest pair between the whole rim and the other disk: refine every bracket where d2 turns
+// from falling to rising (usually one or two)
+RimPoint rim_global(const Rim& rim, const CoreDisk& other) {
+  const AngleTable& t = angles();
+  std::array<RimPoint, rim_samples> s;
+  int best = 0;
+  for (int i = 0; i < rim_samples; ++i) {
+    s[i] = rim_point(rim, t.cs[i], t.sn[i], other);
+    if (s[i].d2 < s[best].d2) best = i;
+  }
+  RimPoint result = s[best];
+  for (int i = 0; i < rim_samples; ++i) {
+    const int j = (i + 1) % rim_samples;
+    if (s[i].slope < 0.0 && s[j].slope >= 0.0) {
+      const RimPoint r = refine_rim(rim, other, i * rim_step, s[i], (i + 1) * rim_step, s[j]);
+      if (r.d2 < result.d2) result = r;
+    }
+  }
+  return result;
+}
+
+// rim of `disk` starting toward `toward` (a sample then falls near the usual minimum)
+Rim make_rim(const CoreDisk& disk, const Vec3& toward) {
+  const Vec3 u = perpendicular_unit(toward, disk.axis);
+  return {disk.centre, u, disk.axis.cross(u), disk.r1};
+}
+
+// the gap between the two disks' extents along a unit n bounds their distance from below and
+// equals it along the closest direction (convex sets): a candidate pair whose distance the
+// bound along its own direction reaches is closest, globally
+bool proven_closest(const CoreDisk& a, const CoreDisk& b, const Vec3& on_a, const Vec3& on_b) {
+  const Vec3 diff = on_b - on_a;
+  const double d = diff.norm();
+  if (!(d > 0.0)) return false;
+  const Vec3 n = diff / d;
+  const double gap = n.dot(b.centre - a.centre) - a.r1 * n.cross(a.axis).norm() -
+                     b.r1 * n.cross(b.axis).norm();
+  return gap >= d - (1e-12 * d + 1e-15);
+}
+
+// parallel disks: closed form. Their faces overlap in projection (any point of the overlap
+// is closest: take the middle of the overlap along the centre line) or the rims are closest.
+ClosestPoints parallel_closest(const CoreDisk& a, const CoreDisk& b) {
+  const Vec3& n = a.axis;
+  const Vec3 delta = b.centre - a.centre;
+  const double h = delta.dot(n);
+  const Vec3 lateral = delta - h * n;
+  const double rho = lateral.norm();
+  const Vec3 dir = perpendicular_unit(delta, n);
+  if (rho <= a.r1 + b.r1) {
+    const double t = 0.5 * (std::max(-a.r1, rho - b.r1) + std::min(a.r1, rho + b.r1));
+    const Vec3 on_a = a.centre + t * dir;
+    return {on_a, on_a + h * n, std::abs(h)};
+  }
+  const Vec3 on_a = a.centre + a.r1 * dir, on_b = b.centre - b.r1 * dir;
+  return {on_a, on_b, (on_b - on_a).norm()};
+}
+
+// non-parallel disks intersect when their chords on the line where the planes meet overlap;
+// returns true and the middle of the common chord
+bool disks_intersect(const CoreDisk& a, const CoreDisk& b, const Vec3& cross, Vec3& point) {
+  const double sin2 = cross.squaredNorm();
+  const Vec3 e = cross / std::sqrt(sin2);
+  // point of the line nearest a's centre: on a's plane, and on b's plane because
+  // b.axis . (cross x a.axis) = |cross|^2
+  const Vec3 m = (b.axis.dot(b.centre - a.centre) / sin2) * cross.cross(a.axis);
+  const double ha2 = a.r1 * a.r1 - m.squaredNorm();
+  if (ha2 < 0.0) return false;
+  const Vec3 mb = m - (b.centre - a.centre);
+  const double tb = -mb.dot(e);
+  const double hb2 = b.r1 * b.r1 - (mb.squaredNorm() - tb * tb);
+  if (hb2 < 0.0) return false;
+  const double ha = std::sqrt(ha2), hb = std::sqrt(hb2);
+  const double lo = std::max(-ha, tb - hb), hi = std::min(ha, tb + hb);
+  if (lo > hi) return false;
+  point = a.centre + m + 0.5 * (lo + hi) * e;
+  return true;
+}
+
+// ---- circular segments ----
+//
+// segment {x >= cos(alpha)} of the unit circle, half angle alpha in [0, pi]; moments about its
+// chord (u = x - cos(alpha) >= 0). The strip at x = cos(t) has height 2 sin(t) and width
+// sin(t) dt, so each moment is an integral over t in [0, alpha] of 2 sin^2(t) times 1,
+// (cos t - cos alpha), (cos t - cos alpha)^2, and of (2/3) sin^4(t) for y^2:
+//   area    = alpha - sin(2 alpha)/2
+//   int u   = sin(alpha) - sin^3(alpha)/3 - alpha cos(alpha)
+//   int u^2 = 3 alpha/4 + alpha cos(2 alpha)/2 - 7 sin(2 alpha)/12 - sin(4 alpha)/48
+//   int y^2 = alpha/4 - sin(2 alpha)/6 + sin(4 alpha)/48
+// For small alpha the terms cancel to O(alpha^3 .. alpha^7), so there their Taylor series
+// (sympy) take over; at the switch both agree to ~1e-10 relative.
+constexpr double series_below = 0.2;
+
+struct Segment {
+  double area, u1, u2, y2;
+};
+
+Segment unit_segment(double alpha) {
+  if (alpha < series_below) {
+    const double a2 = alpha * alpha, a3 = a2 * alpha, a5 = a3 * a2, a7 = a5 * a2;
+    const double area =
+        a3 * (2.0 / 3 + a2 * (-2.0 / 15 + a2 * (4.0 / 315 + a2 * (-2.0 / 2835 + a2 * 4.0 / 155925))));
+    const double u1 =
+        a5 * (2.0 / 15 + a2 * (-11.0 / 315 +
+                               a2 * (17.0 / 3780 + a2 * (-461.0 / 1247400 + a2 * 8303.0 / 389188800))));
+    const double u2 =
+        a7 * (4.0 / 105 +
+              a2 * (-4.0 / 315 + a2 * (4.0 / 1925 + a2 * (-64.0 / 289575 + a2 * 1208.0 / 70945875))));
+    const double y2 =
+        a5 * (2.0 / 15 +
+              a2 * (-4.0 / 63 + a2 * (2.0 / 135 + a2 * (-68.0 / 31185 + a2 * 124.0 / 552825))));
+    return {area, u1, u2, y2};
+  }
+  const double s = std::sin(alpha), c = std::cos(alpha);
+  const double s2 = std::sin(2.0 * alpha), c2 = std::cos(2.0 * alpha), s4 = std::sin(4.0 * alpha);
+  return {alpha - 0.5 * s2, s - s * s * s / 3.0 - alpha * c,
+          0.75 * alpha + 0.5 * alpha * c2 - 7.0 / 12.0 * s2 - s4 / 48.0,
+          0.25 * alpha - s2 / 6.0 + s4 / 48.0};
+}
+
+// ---- 4-point manifold ----
+
+// points centroid +- sqrt(2) s1, +- sqrt(2) s2 with weights 1/4, where s1, s2 are the columns
+// of the symmetric square root of the covariance (second moments / area): the rule then has
+// the region's area, centroid and second moments, so it integrates a linear pressure (force
+// and moment) exactly. The symmetric root in a fixed frame, rather than principal axes, keeps
+// the points still when the region is (nearly) round and its principal axes are undefined.
+std::array<Vec3, 4> quadrature_offsets(const Vec3& f1, const Vec3& f2, double c11, double c12,
+                                       double c22) {
+  // sqrt of a 2x2 symmetric positive semi-definite C: (C + sqrt(det) I) / sqrt(tr + 2 sqrt(det))
+  const double sd = std::sqrt(std::max(0.0, c11 * c22 - c12 * c12));
+  const double t = std::sqrt(c11 + c22 + 2.0 * sd);
+  const double k = t > 0.0 ? std::numbers::sqrt2 / t : 0.0;
+  const Vec3 s1 = k * ((c11 + sd) * f1 + c12 * f2);
+  const Vec3 s2 = k * (c12 * f1 + (c22 + sd) * f2);
+  return {s1, -s1, s2, -s2};
+}
+
+// in-plane frame of a plane with unit normal n, fixed by a world direction w
+void plane_frame(const Vec3& n, const Vec3& w, Vec3& f1, Vec3& f2) {
+  f1 = perpendicular_unit(w, n);
+  f2 = n.cross(f1);
+}
+
+// face-to-face manifold of two nearly parallel floes over the overlap of their faces
+// projected on the mid plane (normal m, from a to b); false when the faces do not overlap
+bool face_manifold(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b, const Vec3& m,
+                   ContactGeometry& g) {
+  const Vec3 mid = 0.5 * (a.centre + b.centre);
+  const Vec3 pa = a.centre - (a.centre - mid).dot(m) * m;
+  const Vec3 pb = b.centre - (b.centre - mid).dot(m) * m;
+  const Vec3 line = pb - pa;
+  const double d = line.norm();
+  const CircleOverlap region = circle_overlap(a.r1, b.r1, d);
+  if (!(region.area > 0.0)) return false;
+
+  // world y fixes the frame: degenerate only for floes standing with faces across the width
+  Vec3 f1, f2;
+  plane_frame(m, Vec3::UnitY(), f1, f2);
+  const Vec3 e = d > 0.0 ? Vec3(line / d) : f1;
+  const Vec3 centroid = pa + region.centroid_x * e;
+  // covariance = (i_along e e^T + i_across e_perp e_perp^T) / area, written in (f1, f2)
+  const double ex = e.dot(f1), ey = e.dot(f2);
+  const double va = region.i_along / region.area, vc = region.i_across / region.area;
+  const auto offsets = quadrature_offsets(f1, f2, va * ex * ex + vc * ey * ey,
+                                          (va - vc) * ex * ey, va * ey * ey + vc * ex * ex);
+
+  // |m . axis| >= 1/sqrt(2) since m is the mean of the sign-aligned axes: no division by 0
+  const double ma = m.dot(a.axis), mb = m.dot(b.axis);
+  const double reach = r2a + r2b;
+  g.count = 4;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 p = centroid + offsets[i];
+    // the ray p + t m meets plane a at t_a and plane b at t_b
+    const double t_a = (a.centre - p).dot(a.axis) / ma;
+    const double t_b = (b.centre - p).dot(b.axis) / mb;
+    const double overlap = reach - (t_b - t_a);
+    g.points[i] = {p + (t_a + r2a - 0.5 * overlap) * m, m, overlap, 0.25};
+  }
+  return true;
+}
+
+}  // namespace
+
+Vec3 point_disk_closest(const Vec3& p, const CoreDisk& d) {
+  const Vec3 v = p - d.centre;
+  const Vec3 w = v - v.dot(d.axis) * d.axis;
+  const double rho2 = w.squaredNorm();
+  if (rho2 <= d.r1 * d.r1) return d.centre + w;
+  return d.centre + (d.r1 / std::sqrt(rho2)) * w;
+}
+
+ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world) {
+  // work about a's centre: floe positions reach hundreds of metres, the geometry is ~1 m
+  const Vec3 origin = a_world.centre;
+  const CoreDisk a{Vec3::Zero(), a_world.axis, a_world.r1};
+  const CoreDisk b{b_world.centre - origin, b_world.axis, b_world.r1};
+  auto pair = [&](const Vec3& on_a, const Vec3& on_b) {
+    return ClosestPoints{on_a + origin, on_b + origin, (on_b - on_a).norm()};
+  };
+
+  // a point (sphere limit) against a disk: closed form
+  if (a.r1 <= 0.0) return pair(a.centre, point_disk_closest(a.centre, b));
+  if (b.r1 <= 0.0) return pair(point_disk_closest(b.centre, a), b.centre);
+
+  const Vec3 cross = a.axis.cross(b.axis);
+  if (cross.norm() <= parallel_sin) {
+    const ClosestPoints c = parallel_closest(a, b);
+    return pair(c.on_a, c.on_b);
+  }
+  Vec3 common;
+  if (disks_intersect(a, b, cross, common)) return pair(common, common);
+
+  // disjoint and not parallel: a closest pair interior to both faces would need the
+  // separation along both axes, so one of the two points is on a rim. Cheap candidates
+  // first, each taken only when proven closest: the rim point lowest over the other's face
+  // (a tilted floe resting on another), then the rim minimum next to the direction toward
+  // the other disk (side by side)
+  auto lowest_over = [](const CoreDisk& d, const CoreDisk& o) {
+    const double h = (d.centre - o.centre).dot(o.axis);
+    return Vec3(d.centre - std::copysign(d.r1, h) * perpendicular_unit(o.axis, d.axis));
+  };
+  const Vec3 low_a = lowest_over(a, b), under_a = point_disk_closest(low_a, b);
+  if (proven_closest(a, b, low_a, under_a)) return pair(low_a, under_a);
+  const Vec3 low_b = lowest_over(b, a), under_b = point_disk_closest(low_b, a);
+  if (proven_closest(a, b, under_b, low_b)) return pair(under_b, low_b);
+
+  const Vec3 delta = b.centre - a.centre;
+  const Rim rim_a = make_rim(a, delta), rim_b = make_rim(b, -delta);
+  RimPoint near;
+  if (rim_near_start(rim_a, b, near) && proven_closest(a, b, near.p, near.q))
+    return pair(near.p, near.q);
+  if (rim_near_start(rim_b, a, near) && proven_closest(a, b, near.q, near.p))
+    return pair(near.q, near.p);
+
+  // otherwise search both rims whole
+  const RimPoint from_a = rim_global(rim_a, b), from_b = rim_global(rim_b, a);
+  return from_a.d2 <= from_b.d2 ? pair(from_a.p, from_a.q) : pair(from_b.q, from_b.p);
+}
+
+ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x) {
+  const Vec3 ex = Vec3::UnitX();
+  const Vec3 w = ex - ex.dot(a.axis) * a.axis;
+  const double len = w.norm();
+  // a disk flat against the plane: every face point is extreme, take the centre
+  const Vec3 extreme = len > 1e-12 ? Vec3(a.centre + (a.r1 / len) * w) : a.centre;
+  return {extreme, Vec3(plane_x, extreme.y(), extreme.z()), plane_x - extreme.x()};
+}
+
+CircleOverlap circle_overlap(double r_a, double r_b, double d) {
+  CircleOverlap o;
+  if (!(r_a > 0.0 && r_b > 0.0) || d >= r_a + r_b) return o;
+  if (d <= std::abs(r_a - r_b)) {
+    // the smaller circle lies inside the larger one
+    const double r = std::min(r_a, r_b);
+    o.area = pi * r * r;
+    o.centroid_x = r_a <= r_b ? 0.0 : d;
+    o.i_along = o.i_across = 0.25 * pi * r * r * r * r;
+    return o;
+  }
+  // lens: the segment of a beyond the radical line x = x_r plus the segment of b before it.
+  // Half chord by Heron's formula and half angles by atan2, both accurate for thin lenses.
+  const double x_r = 0.5 * (d + (r_a - r_b) * (r_a + r_b) / d);
+  const double chord2 =
+      (-d + r_a + r_b) * (d + r_a - r_b) * (d - r_a + r_b) * (d + r_a + r_b) / (4.0 * d * d);
+  const double half_chord = std::sqrt(std::max(0.0, chord2));
+  const Segment sa = unit_segment(std::atan2(half_chord, x_r));
+  const Segment sb = unit_segment(std::atan2(half_chord, d - x_r));
+  const double a2 = r_a * r_a, b2 = r_b * r_b;
+  o.area = a2 * sa.area + b2 * sb.area;
+  if (!(o.area > 0.0)) return CircleOverlap{};
+  // moments in xi = x - x_r: segment a lies at xi >= 0, segment b (mirrored) at xi <= 0
+  const double xi1 = a2 * r_a * sa.u1 - b2 * r_b * sb.u1;
+  const double xi2 = a2 * a2 * sa.u2 + b2 * b2 * sb.u2;
+  const double xi_bar = xi1 / o.area;
+  o.centroid_x = x_r + xi_bar;
+  o.i_along = std::max(0.0, xi2 - o.area * xi_bar * xi_bar);
+  o.i_across = a2 * a2 * sa.y2 + b2 * b2 * sb.y2;
+  return o;
+}
+
+ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
+                                  double parallel_cos) {
+  ContactGeometry g;
+  const ClosestPoints cp = disk_disk_closest(a, b);
+  g.distance = cp.distance;
+  const double reach = r2a + r2b;
+  if (cp.distance >= reach) return g;
+
+  const double cos_ab = a.axis.dot(b.axis);
+  const bool parallel = std::abs(cos_ab) >= parallel_cos;
+  // |a + b| >= sqrt(2) once b is turned to the side of a
+  Vec3 mean = (a.axis + std::copysign(1.0, cos_ab) * b.axis).normalized();
+  const Vec3 delta = b.centre - a.centre;
+  const double scale = a.r1 + b.r1 + reach;
+
+  Vec3 n;
+  if (cp.distance > 1e-9 * scale) {
+    n = (cp.on_b - cp.on_a) / cp.distance;
+  } else {
+    // the cores touch or cut each other: no closest direction, fall back on the geometry
+    g.cores_intersect = true;
+    const double dn = delta.norm();
+    n = parallel ? mean : dn > 1e-9 * scale ? Vec3(delta / dn) : b.axis;
+    if (n.dot(delta) < 0.0) n = -n;
+  }
+  if (mean.dot(n) < 0.0) mean = -mean;
+
+  // face to face: parallel axes, and the closest direction along them (not side by side)
+  if (parallel && mean.dot(n) >= parallel_cos && face_manifold(a, r2a, b, r2b, mean, g)) return g;
+
+  const double overlap = reach - cp.distance;
+  g.count = 1;
+  g.points[0] = {cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, 1.0};
+  return g;
+}
+
+ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane_x,
+                                     double parallel_cos) {
+  ContactGeometry g;
+  const ClosestPoints cp = disk_plane_closest(a, plane_x);
+  g.distance = cp.distance;
+  if (cp.distance >= r2a) return g;
+  g.cores_intersect = cp.distance <= 0.0;
+  const Vec3 ex = Vec3::UnitX();
+
+  if (a.r1 > 0.0 && std::abs(a.axis.x()) >= parallel_cos) {
+    // flat against the wall: the disk's second moment pi r1^4 / 4 over its area puts the
+    // points at r1 / sqrt(2) along two face axes (world z fixes them)
+    Vec3 f1, f2;
+    plane_frame(a.axis, Vec3::UnitZ(), f1, f2);
+    const double s = a.r1 / std::numbers::sqrt2;
+    const std::array<Vec3, 4> offsets{s * f1, -s * f1, s * f2, -s * f2};
+    g.count = 4;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 q = a.centre + offsets[i];
+      const double overlap = r2a - (plane_x - q.x());
+      g.points[i] = {q + (r2a - 0.5 * overlap) * ex, ex, overlap, 0.25};
+    }
+    return g;
+  }
+
+  const double overlap = r2a - cp.distance;
+  g.count = 1;
+  g.points[0] = {cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, 1.0};
+  return g;
+}
+
+}  // namespace pancake

@@ -1,0 +1,204 @@
+// Contacts in whole simulations: restitution of head-on collisions (rim, face, barrier),
+// Coulomb friction in sliding and oblique impacts, sticking, and face-to-face rest.
+#include "core/contacts.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "scene_builders.hpp"
+
+namespace pancake {
+namespace {
+
+using testing::contact_scene;
+using testing::floe_at;
+using testing::run_until;
+
+const FloeShape paper = make_floe_shape(1.0, 0.167, 900.0);
+
+// two flat floes side by side approaching rim to rim at 1 m/s each
+double rim_restitution(double e) {
+  Scene s = contact_scene(e, 0.35, 0.3);
+  const double gap = 0.01;
+  s.floes.place = {floe_at({10, 5, 0}, {1, 0, 0}), floe_at({10 + 1.0 + gap, 5, 0}, {-1, 0, 0})};
+  World w(s);
+  run_until(w, 0.3);
+  const auto& v = w.floes().velocity;
+  return (v[1].x() - v[0].x()) / 2.0;
+}
+
+// two stacked flat floes approaching face to face
+double face_restitution(double e) {
+  Scene s = contact_scene(e, 0.35, 0.3);
+  const double gap = 0.01;
+  s.floes.place = {floe_at({10, 5, 0}, {0, 0, 1}), floe_at({10, 5, 0.167 + gap}, {0, 0, -1})};
+  World w(s);
+  run_until(w, 0.3);
+  const auto& v = w.floes().velocity;
+  return (v[1].z() - v[0].z()) / 2.0;
+}
+
+// a flat floe hitting the barrier edge on
+double barrier_restitution(double e) {
+  Scene s = contact_scene(e, 0.35, 0.3);
+  s.barrier = BarrierConfig{20.0};
+  s.floes.place = {floe_at({20.0 - 0.5 - 0.01, 5, 0}, {1, 0, 0})};
+  World w(s);
+  run_until(w, 0.3);
+  return -w.floes().velocity[0].x();
+}
+
+class Restitution : public ::testing::TestWithParam<double> {};
+
+TEST_P(Restitution, RimContactGivesTheScenesRestitution) {
+  const double e = GetParam();
+  const double got = rim_restitution(e);
+  std::printf("[ rim     ] e = %.2f measured %.5f (%+.3f%%)\n", e, got, 100 * (got / e - 1));
+  EXPECT_NEAR(got / e, 1.0, 0.01);
+}
+
+TEST_P(Restitution, FaceContactGivesTheScenesRestitution) {
+  const double e = GetParam();
+  const double got = face_restitution(e);
+  std::printf("[ face    ] e = %.2f measured %.5f (%+.3f%%)\n", e, got, 100 * (got / e - 1));
+  EXPECT_NEAR(got / e, 1.0, 0.01);
+}
+
+TEST_P(Restitution, BarrierContactGivesTheScenesRestitution) {
+  const double e = GetParam();
+  const double got = barrier_restitution(e);
+  std::printf("[ barrier ] e = %.2f measured %.5f (%+.3f%%)\n", e, got, 100 * (got / e - 1));
+  EXPECT_NEAR(got / e, 1.0, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Values, Restitution, ::testing::Values(0.1, 0.25, 0.5, 0.75, 0.9, 1.0));
+
+TEST(Friction, SlidingFloeStopsAfterCoulombDistance) {
+  // a floe sliding face down on a fixed floe: d = v^2 / (2 mu g)
+  const double v = 0.5, mu = 0.35, g = 9.81;
+  Scene s = contact_scene(0.25, mu, 1.0);
+  s.gravity = GravityConfig{g};
+  const double k = s.contact->stiffness;
+  const double sag = paper.mass * g / k;  // static overlap under the floe's weight
+  s.floes.place = {floe_at({10, 5, 0}, {0, 0, 0}, {0, 0, 1}, true),
+                   floe_at({10, 5, 0.167 - sag}, {v, 0, 0})};
+  World w(s);
+  run_until(w, 1.0);
+  const double travelled = w.floes().position[1].x() - 10.0;
+  const double expected = v * v / (2 * mu * g);
+  std::printf("[ slide ] stopped after %.6f m, Coulomb %.6f m (%+.3f%%)\n", travelled, expected,
+              100 * (travelled / expected - 1));
+  EXPECT_NEAR(travelled / expected, 1.0, 0.01);
+  EXPECT_LT(w.floes().velocity[1].norm(), 1e-3);
+}
+
+TEST(Friction, ObliqueRimImpactInGrossSliding) {
+  // Flat floe hitting the barrier with a large sideways speed: the rim point slips throughout.
+  // Normal impulse J = (1 + e) m v_n; friction impulse mu J against the slip, acting at lever
+  // arm R (the rim, R = r1 + r2) about the axis: dv_y = -mu (1 + e) v_n, dw_z = -mu J R / Izz.
+  const double e = 0.5, mu = 0.35, vn = 1.0, vt = 3.0;
+  Scene s = contact_scene(e, mu, 0.3);
+  s.barrier = BarrierConfig{20.0};
+  s.floes.place = {floe_at({20.0 - 0.5 - 0.005, 5, 0}, {vn, vt, 0})};
+  World w(s);
+  run_until(w, 0.3);
+  const Vec3& v = w.floes().velocity[0];
+  const Vec3& om = w.floes().angular_velocity[0];
+  const double e_got = -v.x() / vn;
+  const double j = (1 + e_got) * paper.mass * vn;
+  const double r = paper.outer_radius();
+  const double dvy_expected = -mu * j / paper.mass;
+  const double dwz_expected = -mu * j * r / paper.inertia.z();
+  std::printf("[ oblique ] dv_y %.6f (Coulomb %.6f), dw_z %.6f (Coulomb %.6f)\n", v.y() - vt, dvy_expected,
+              om.z(), dwz_expected);
+  EXPECT_NEAR((v.y() - vt) / dvy_expected, 1.0, 0.01);
+  EXPECT_NEAR(om.z() / dwz_expected, 1.0, 0.01);
+  // the slip velocity of the rim point kept its sign: gross sliding held throughout
+  EXPECT_GT(v.y() + om.z() * r, 0.0);
+}
+
+TEST(Friction, StickingContactDoesNotSlip) {
+  // a resting floe nudged sideways below the slip threshold v < mu g sqrt(m / k_t) rides the
+  // tangential spring elastically: no friction loss, displacement bounded by v sqrt(m / k_t)
+  const double mu = 0.35, g = 9.81, v = 0.02;
+  Scene s = contact_scene(0.25, mu, 2.0);
+  s.gravity = GravityConfig{g};
+  const double k = s.contact->stiffness, kt = 0.6 * k;
+  ASSERT_LT(v, mu * g * std::sqrt(paper.mass / kt));
+  const double sag = paper.mass * g / k;
+  s.floes.place = {floe_at({10, 5, 0}, {0, 0, 0}, {0, 0, 1}, true), floe_at({10, 5, 0.167 - sag}, {v, 0, 0})};
+  World w(s);
+  double max_dx = 0.0;
+  while (w.time() < 2.0) {
+    w.step();
+    max_dx = std::max(max_dx, std::abs(w.floes().position[1].x() - 10.0));
+  }
+  EXPECT_EQ(w.ledger().dissipated_friction, 0.0);
+  // bound: the spring amplitude, plus the rocking of the floe on its manifold (10%)
+  EXPECT_LT(max_dx, 1.1 * v * std::sqrt(paper.mass / kt));
+}
+
+void expect_comes_to_rest(double tilt_degrees) {
+  Scene s = contact_scene(0.25, 0.35, 20.0);
+  s.gravity = GravityConfig{9.81};
+  const double t = tilt_degrees * M_PI / 180.0;
+  const double drop = 0.02 + 0.5 * std::sin(t);
+  s.floes.place = {floe_at({10, 5, 0}, {0, 0, 0}, {0, 0, 1}, true),
+                   floe_at({10, 5, 0.167 + drop}, {0, 0, 0}, {std::sin(t), 0, std::cos(t)})};
+  World w(s);
+  run_until(w, 10.0);
+  const Vec3 x10 = w.floes().position[1];
+  run_until(w, 20.0);
+  const double moved = (w.floes().position[1] - x10).norm();
+  const double spin = w.floes().angular_velocity[1].norm();
+  std::printf("[ rest %.0f deg ] moved %.3e m over the last 10 s, angular speed %.3e rad/s\n", tilt_degrees,
+              moved, spin);
+  EXPECT_LT(moved, 1e-3);
+  EXPECT_LT(spin, 1e-3);
+  // the floe ends flat on the other, with the static overlap of total stiffness k_ne
+  const double overlap = 0.167 - (w.floes().position[1].z() - 0.0);
+  EXPECT_NEAR(overlap / (paper.mass * 9.81 / s.contact->stiffness), 1.0, 0.01);
+  EXPECT_GT(floe_axis(w.floes().orientation[1]).z(), std::cos(1e-3));
+}
+
+TEST(FaceContact, FlatFloeDroppedOnAnotherComesToRest) { expect_comes_to_rest(0.0); }
+TEST(FaceContact, TiltedFloeDroppedOnAnotherComesToRest) { expect_comes_to_rest(2.0); }
+
+TEST(Energy, ElasticFrictionlessCollisionConservesEnergy) {
+  for (int kind = 0; kind < 2; ++kind) {
+    Scene s = contact_scene(1.0, 0.0, 0.3);
+    s.run.dt = 2e-5;
+    if (kind == 0)
+      s.floes.place = {floe_at({10, 5, 0}, {1, 0, 0}), floe_at({11.01, 5, 0}, {-1, 0, 0})};
+    else
+      s.floes.place = {floe_at({10, 5, 0}, {0, 0, 1}), floe_at({10, 5, 0.177}, {0, 0, -1})};
+    World w(s);
+    const double e0 = w.ledger().total();
+    double worst = 0.0;
+    while (w.time() < 0.3) {
+      w.step();
+      worst = std::max(worst, std::abs(w.ledger().total() / e0 - 1.0));
+    }
+    std::printf("[ elastic %s ] worst |E/E0 - 1| during and after contact %.2e\n", kind ? "face" : "rim", worst);
+    EXPECT_LT(std::abs(w.ledger().kinetic / e0 - 1.0), 1e-6);
+  }
+}
+
+TEST(Energy, LedgerClosesWithDampingAndFriction) {
+  Scene s = contact_scene(0.5, 0.35, 0.3);
+  s.barrier = BarrierConfig{20.0};
+  s.floes.place = {floe_at({20.0 - 0.5 - 0.005, 5, 0}, {1, 3, 0})};
+  World w(s);
+  run_until(w, 0.3);
+  const EnergyLedger& l = w.ledger();
+  std::printf("[ ledger ] dissipated normal %.4f J, friction %.4f J, error %.2e of %.4f J flowed\n",
+              l.dissipated_normal, l.dissipated_friction, l.relative_error(), l.flowed);
+  EXPECT_GT(l.dissipated_normal, 0.0);
+  EXPECT_GT(l.dissipated_friction, 0.0);
+  EXPECT_LT(std::abs(l.relative_error()), 1e-4);
+}
+
+}  // namespace
+}  // namespace pancake

@@ -1,0 +1,127 @@
+// Rotation schemes: torque-free precession of a tilted spinning floe (kinetic energy and
+// angular momentum conserved, precession at |L| / Ixx), and the measured order of convergence.
+#include "core/integrate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "core/floe_shape.hpp"
+
+namespace pancake {
+namespace {
+
+MassModel paper_floe() {
+  const FloeShape s = make_floe_shape(1.0, 0.167, 900.0);
+  return {s.mass, s.mass, s.inertia};
+}
+
+FloeArrays one_floe(const Quat& q, const Vec3& omega_world) {
+  FloeArrays f;
+  f.push_back(0, Vec3::Zero(), q, Vec3::Zero(), omega_world, false);
+  return f;
+}
+
+Vec3 angular_momentum(const FloeArrays& f, const MassModel& m) {
+  const Quat& q = f.orientation[0];
+  return q * m.inertia.cwiseProduct(q.conjugate() * f.angular_velocity[0]);
+}
+
+double rotational_energy(const FloeArrays& f, const MassModel& m) {
+  const Vec3 wb = f.orientation[0].conjugate() * f.angular_velocity[0];
+  return 0.5 * wb.dot(m.inertia.cwiseProduct(wb));
+}
+
+void free_step(FloeArrays& f, const MassModel& m, RotationScheme s, double dt) {
+  kick(f, m, s, 0.5 * dt);
+  drift(f, m, s, dt);
+  kick(f, m, s, 0.5 * dt);
+}
+
+class FreePrecession : public ::testing::TestWithParam<RotationScheme> {};
+
+TEST_P(FreePrecession, ConservesAndPrecessesAtTheAnalyticRate) {
+  const MassModel m = paper_floe();
+  // tilted 30 degrees, spinning about its own axis and tumbling a little
+  const Quat q0(Eigen::AngleAxisd(std::numbers::pi / 6, Vec3::UnitX()));
+  const Vec3 omega_body(0.3, 0.0, 2.0);
+  FloeArrays f = one_floe(q0, q0 * omega_body);
+  const Vec3 l0 = angular_momentum(f, m);
+  const double e0 = rotational_energy(f, m);
+  const Vec3 lhat = l0.normalized();
+  const double rate = l0.norm() / m.inertia.x();
+
+  const double dt = 1e-3;
+  const int steps = 10000;
+  double swept = 0.0;  // angle of the axis about L, unwrapped
+  auto project = [&](const Vec3& a) { return (a - a.dot(lhat) * lhat).normalized(); };
+  Vec3 prev = project(floe_axis(f.orientation[0]));
+  double worst_e = 0.0, worst_l = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    free_step(f, m, GetParam(), dt);
+    const Vec3 now = project(floe_axis(f.orientation[0]));
+    swept += std::atan2(prev.cross(now).dot(lhat), prev.dot(now));
+    prev = now;
+    worst_e = std::max(worst_e, std::abs(rotational_energy(f, m) / e0 - 1.0));
+    worst_l = std::max(worst_l, (angular_momentum(f, m) - l0).norm() / l0.norm());
+  }
+  EXPECT_LT(worst_e, 1e-6);
+  EXPECT_LT(worst_l, 1e-6);
+  const double measured = swept / (steps * dt);
+  EXPECT_NEAR(measured / rate, 1.0, 1e-3) << "precession " << measured << " rad/s, analytic " << rate;
+  std::printf("[ %s ] precession %.9f rad/s vs analytic %.9f (rel. error %.2e); max |dE|/E %.2e, |dL|/L %.2e\n",
+              to_string(GetParam()), measured, rate, measured / rate - 1.0, worst_e, worst_l);
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, FreePrecession,
+                         ::testing::Values(RotationScheme::walton_braun, RotationScheme::symmetric_split),
+                         [](const auto& info) {
+                           return std::string(info.param == RotationScheme::walton_braun ? "WaltonBraun"
+                                                                                         : "SymmetricSplit");
+                         });
+
+// a restoring torque kappa (axis x ez) makes the tilted floe nod: a non-trivial motion whose
+// error against a fine reference shows each scheme's order
+Quat nodding_floe(RotationScheme scheme, double dt, double duration) {
+  const MassModel m = paper_floe();
+  const double kappa = 20.0;  // N m per unit sine of tilt
+  const Quat q0(Eigen::AngleAxisd(0.5, Vec3(1, 1, 0).normalized()));
+  FloeArrays f = one_floe(q0, q0 * Vec3(0.2, -0.1, 3.0));
+  auto torque = [&] { f.torque[0] = kappa * floe_axis(f.orientation[0]).cross(Vec3::UnitZ()); };
+  torque();
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int i = 0; i < steps; ++i) {
+    kick(f, m, scheme, 0.5 * dt);
+    drift(f, m, scheme, dt);
+    torque();
+    kick(f, m, scheme, 0.5 * dt);
+  }
+  return f.orientation[0];
+}
+
+TEST(RotationOrder, BothSchemesAreSecondOrder) {
+  for (RotationScheme s : {RotationScheme::walton_braun, RotationScheme::symmetric_split}) {
+    const double duration = 2.0;
+    const Quat ref = nodding_floe(s, 1.0 / 16000, duration);
+    double err[3];
+    const double dts[3] = {1.0 / 250, 1.0 / 500, 1.0 / 1000};
+    for (int k = 0; k < 3; ++k) err[k] = nodding_floe(s, dts[k], duration).angularDistance(ref);
+    const double order1 = std::log2(err[0] / err[1]), order2 = std::log2(err[1] / err[2]);
+    std::printf("[ %s ] orientation error %.3e %.3e %.3e at dt = 4, 2, 1 ms: measured order %.2f, %.2f\n",
+                to_string(s), err[0], err[1], err[2], order1, order2);
+    EXPECT_NEAR(order2, 2.0, 0.3) << to_string(s);
+  }
+}
+
+TEST(Cayley, KeepsUnitNormAndTurnsByTheRotationAngle) {
+  const Vec3 rot(0.01, -0.02, 0.005);
+  const Quat c = cayley_step(rot);
+  EXPECT_NEAR(c.norm(), 1.0, 1e-15);
+  // angle 4 atan(|r|/4) = |r| (1 - |r|^2/48 + ...)
+  EXPECT_NEAR(c.angularDistance(Quat::Identity()), 4 * std::atan(rot.norm() / 4), 1e-15);
+}
+
+}  // namespace
+}  // namespace pancake
