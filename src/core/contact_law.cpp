@@ -125,16 +125,32 @@ PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, do
   if (kt > 0.0) {
     // the spring stretches by the tangential displacement over the step just taken
     const Vec3 u_step = b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point);
-    const Vec3 ut = u_step - u_step.dot(n) * n;
-    // the spring resists the slip of b relative to a
-    tangential -= kt * dt * ut;
+    Vec3 ut = u_step - u_step.dot(n) * n;
+    // a new contact has existed for delta / |u_n| of the step: only that much stretch counts
+    if (new_contact && un < 0.0) ut *= std::min(1.0, cp.overlap / (-un) / dt);
+    // an elastic-perfectly-plastic slider: a cap that shrank (the normal force fell) first
+    // releases the excess spring energy; then the step's stretch loads the spring, and what
+    // goes past the cap slides at the cap. The work lost in sliding is the capped force times
+    // the slip velocity, which the ledger takes after the step's last kick (see
+    // ContactStage::dissipation_power) so that force and velocity belong to the same time.
     const double cap = law.friction * fn;
-    const double mag2 = tangential.squaredNorm();
-    if (mag2 > cap * cap) {
-      const double mag = std::sqrt(mag2);
-      out.friction_loss = (mag2 - cap * cap) / (2.0 * kt);
-      tangential *= (mag > 0.0 ? cap / mag : 0.0);
+    const double stored_energy = tangential.squaredNorm() / (2.0 * kt);
+    double mag = tangential.norm();
+    double released = 0.0;
+    if (mag > cap) {
+      released = (mag * mag - cap * cap) / (2.0 * kt);
+      tangential *= cap / mag;
       out.slipping = true;
+    }
+    tangential -= kt * dt * ut;
+    mag = tangential.norm();
+    if (mag > cap) {
+      tangential *= cap / mag;
+      out.slipping = true;
+      out.sliding = true;
+      out.spring_energy_change = tangential.squaredNorm() / (2.0 * kt) - stored_energy;
+    } else {
+      out.friction_loss = released;
     }
     out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap + tangential.squaredNorm() / (2.0 * kt);
   } else {

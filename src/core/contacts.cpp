@@ -74,7 +74,7 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
                                 const std::vector<Vec3>& angular_velocity, double dt) {
   stats_ = ContactStepStats{};
   next_history_.clear();
-  damped_.clear();
+  dissipating_.clear();
   std::size_t h = 0;  // cursor into last step's history, which is sorted by ids
 
   for (const Active& c : active_) {
@@ -122,8 +122,10 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
       const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
       stats_.elastic_energy += f.elastic_energy;
       stats_.damping_power += f.damping_force * f.approach_speed;
-      if (f.damping_force != 0.0)
-        damped_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, f.damping_force});
+      if (f.damping_force != 0.0 || f.sliding)
+        dissipating_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, f.damping_force,
+                                f.sliding ? Vec3(f.force_on_b - f.normal_force * cp.normal) : Vec3::Zero(),
+                                f.spring_energy_change});
       stats_.friction_loss += f.friction_loss;
       stats_.abs_power += std::abs(f.force_on_b.dot(u));
       if (cp.overlap > stats_.max_overlap) {
@@ -139,16 +141,19 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
   history_.swap(next_history_);
 }
 
-double ContactStage::damping_power(const FloeArrays& floes) const {
-  double p = 0.0;
-  for (const DampedPoint& d : damped_) {
+ContactStage::Dissipation ContactStage::dissipation(const FloeArrays& floes, double dt) const {
+  Dissipation p;
+  for (const DissipatingPoint& d : dissipating_) {
     const Vec3 ua = floes.velocity[d.a] + floes.angular_velocity[d.a].cross(d.point - floes.position[d.a]);
     Vec3 ub = Vec3::Zero();
     if (!d.barrier) {
       const Vec3 cb = floes.position[d.b] + Vec3(0.0, d.shift_y, 0.0);
       ub = floes.velocity[d.b] + floes.angular_velocity[d.b].cross(d.point - cb);
     }
-    p += d.damping_force * (-(ub - ua).dot(d.normal));
+    const Vec3 u = ub - ua;
+    p.normal += d.damping_force * (-u.dot(d.normal));
+    // a sliding spring loses the work done on it, less what it kept
+    if (d.sliding_force.squaredNorm() > 0.0) p.friction += -dt * d.sliding_force.dot(u) - d.spring_energy_change;
   }
   return p;
 }

@@ -54,10 +54,14 @@ class ContactStage {
   void apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                     const std::vector<Vec3>& angular_velocity, double dt);
 
-  // dashpot power (W) with the floes' velocities as they are now: after the step's last kick
-  // this is the velocity the dashpot force worked against, which closes the ledger an order
-  // better than the predicted velocity the force was computed with
-  double damping_power(const FloeArrays& floes) const;
+  // power dissipated (W) by the dashpots and by sliding friction, with the floes' velocities as
+  // they are now: after the step's last kick these are the velocities the forces worked
+  // against, which closes the ledger an order better than the predicted velocities
+  struct Dissipation {
+    double normal = 0.0;    // W
+    double friction = 0.0;  // J this step
+  };
+  Dissipation dissipation(const FloeArrays& floes, double dt) const;
 
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }
@@ -81,14 +85,17 @@ class ContactStage {
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;
-  struct DampedPoint {
+  // contact points whose forces dissipate: dashpot force along the normal, sliding friction
+  struct DissipatingPoint {
     std::uint32_t a, b;
     bool barrier;
     double shift_y;
     Vec3 point, normal;
     double damping_force;
+    Vec3 sliding_force;  // on b; zero when the spring did not slide
+    double spring_energy_change;  // J kept by the sliding spring this step
   };
-  std::vector<DampedPoint> damped_;
+  std::vector<DissipatingPoint> dissipating_;
   std::vector<ContactRecord> history_, next_history_;
   ContactStepStats stats_;
 };

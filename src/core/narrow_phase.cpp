@@ -34,10 +34,11 @@ Vec3 perpendicular_unit(const Vec3& v, const Vec3& n) {
 // ---- rim of one disk against the other filled disk ----
 
 struct RimPoint {
-  double d2;     // squared distance from the rim point to the other disk
-  double slope;  // half the derivative of d2 along the rim angle
-  Vec3 p;        // rim point
-  Vec3 q;        // closest point of the other disk
+  double d2;         // squared distance from the rim point to the other disk
+  double slope;      // half the derivative of d2 along the rim angle
+  double curvature;  // half the second derivative (one-sided where the projection switches)
+  Vec3 p;            // rim point
+  Vec3 q;            // closest point of the other disk
 };
 
 struct Rim {
@@ -46,12 +47,28 @@ struct Rim {
 };
 
 RimPoint rim_point(const Rim& rim, double cs, double sn, const CoreDisk& other) {
-  const Vec3 p = rim.centre + rim.r * (cs * rim.u + sn * rim.v);
-  const Vec3 q = point_disk_closest(p, other);
+  const Vec3 radial = rim.r * (cs * rim.u + sn * rim.v);
+  const Vec3 tangent = rim.r * (cs * rim.v - sn * rim.u);
+  const Vec3 p = rim.centre + radial;
+  // point_disk_closest, with the rate dq at which q follows p along the rim
+  const Vec3 v = p - other.centre;
+  const Vec3 w = v - v.dot(other.axis) * other.axis;
+  const Vec3 tw = tangent - tangent.dot(other.axis) * other.axis;
+  const double rho2 = w.squaredNorm();
+  Vec3 q, dq;
+  if (rho2 <= other.r1 * other.r1) {
+    q = other.centre + w;
+    dq = tw;
+  } else {
+    const double rho = std::sqrt(rho2), k = other.r1 / rho;
+    const Vec3 w_unit = w / rho;
+    q = other.centre + k * w;
+    dq = k * (tw - w_unit.dot(tw) * w_unit);
+  }
   const Vec3 diff = p - q;
   // squared distance to a convex set is C1 with gradient 2 (p - q): d2' = 2 (p - q) . dp/dt
-  const Vec3 tangent = rim.r * (cs * rim.v - sn * rim.u);
-  return {diff.squaredNorm(), diff.dot(tangent), p, q};
+  return {diff.squaredNorm(), diff.dot(tangent), (tangent - dq).dot(tangent) - diff.dot(radial),
+          p, q};
 }
 
 // 16 angles: fine enough that each local minimum of the rim distance gets its own bracket
@@ -71,51 +88,71 @@ const AngleTable& angles() {
   return table;
 }
 
-// local minimum of d2 between angles lo (slope < 0) and hi (slope >= 0): the root of the
-// slope by the Illinois variant of regula falsi, which keeps the bracket and converges
-// superlinearly even where the slope has a kink (the rim point crossing the other rim)
-RimPoint refine_rim(const Rim& rim, const CoreDisk& other, double lo, RimPoint at_lo, double hi,
-                    RimPoint at_hi) {
-  RimPoint best = at_lo.d2 < at_hi.d2 ? at_lo : at_hi;
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// local minimum of d2 between rim directions lo (slope < 0) and hi (slope >= 0), given as
+// (cos, sin) less than pi apart: Newton on the slope, kept inside the bracket and replaced by
+// bisection where it would leave it or stall (the slope has kinks where the rim point
+// crosses the other rim). A Newton step turns the direction by atan(step) instead of step,
+// which is free of trigonometry and converges as fast.
+RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
+                    const RimPoint& at_lo, Eigen::Vector2d hi, const RimPoint& at_hi) {
   if (at_hi.slope == 0.0) return at_hi;
-  double g_lo = at_lo.slope, g_hi = at_hi.slope;
   const double tol = 1e-13 / rim.r;  // angle for 1e-13 m along the rim
-  int side = 0;
-  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
-    double t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
-    const RimPoint s = rim_point(rim, std::cos(t), std::sin(t), other);
-    if (s.d2 < best.d2) best = s;
-    if (s.slope == 0.0) break;
-    if (s.slope < 0.0) {
-      lo = t;
-      g_lo = s.slope;
-      if (side == -1) g_hi *= 0.5;
-      side = -1;
+  const bool start_lo = -at_lo.slope <= at_hi.slope;
+  Eigen::Vector2d x = start_lo ? lo : hi;
+  RimPoint at_x = start_lo ? at_lo : at_hi;
+  RimPoint best = at_lo.d2 < at_hi.d2 ? at_lo : at_hi;
+  double last_step = 2.0 * std::asin(std::min(1.0, 0.5 * (hi - lo).norm()));
+  for (int it = 0; it < 100; ++it) {
+    const double step = at_x.curvature > 0.0 ? -at_x.slope / at_x.curvature : 0.0;
+    Eigen::Vector2d next = (x + step * Eigen::Vector2d(-x.y(), x.x())).normalized();
+    const bool newton = at_x.curvature > 0.0 && std::abs(step) < 0.5 * last_step &&
+                        cross2(lo, next) > 0.0 && cross2(next, hi) > 0.0;
+    if (newton) {
+      last_step = std::abs(step);
     } else {
-      hi = t;
-      g_hi = s.slope;
-      if (side == +1) g_lo *= 0.5;
-      side = +1;
+      next = (lo + hi).normalized();
+      last_step = 0.5 * (hi - lo).norm();
     }
+    x = next;
+    at_x = rim_point(rim, x.x(), x.y(), other);
+    if (at_x.d2 < best.d2) best = at_x;
+    if (at_x.slope == 0.0 || last_step < tol) break;
+    if (at_x.slope < 0.0) {
+      lo = x;
+    } else {
+      hi = x;
+    }
+    if ((hi - lo).norm() < tol) break;
   }
   return best;
 }
 
-// the local minimum next to the rim's first direction, when one step either side brackets it
-bool rim_near_start(const Rim& rim, const CoreDisk& other, RimPoint& out) {
+// the local minimum reached from the rim's first direction by stepping downhill, at most
+// half way round
+bool rim_downhill(const Rim& rim, const CoreDisk& other, RimPoint& out) {
   const AngleTable& t = angles();
-  const RimPoint start = rim_point(rim, 1.0, 0.0, other);
-  if (start.slope < 0.0) {
-    const RimPoint next = rim_point(rim, t.cs[1], t.sn[1], other);
-    if (next.slope < 0.0) return false;
-    out = refine_rim(rim, other, 0.0, start, rim_step, next);
-  } else {
-    const RimPoint prev = rim_point(rim, t.cs[1], -t.sn[1], other);
-    if (prev.slope >= 0.0) return false;
-    out = refine_rim(rim, other, -rim_step, prev, 0.0, start);
+  Eigen::Vector2d here(1.0, 0.0);
+  RimPoint at_here = rim_point(rim, 1.0, 0.0, other);
+  const double turn = at_here.slope < 0.0 ? 1.0 : -1.0;
+  for (int k = 1; k <= rim_samples / 2; ++k) {
+    const Eigen::Vector2d next(t.cs[k], turn * t.sn[k]);
+    const RimPoint at_next = rim_point(rim, next.x(), next.y(), other);
+    if (turn > 0.0 && at_next.slope >= 0.0) {
+      out = refine_rim(rim, other, here, at_here, next, at_next);
+      return true;
+    }
+    if (turn < 0.0 && at_next.slope < 0.0) {
+      out = refine_rim(rim, other, next, at_next, here, at_here);
+      return true;
+    }
+    here = next;
+    at_here = at_next;
   }
-  return true;
+  return false;
 }
 
 // closest pair between the whole rim and the other disk: refine every bracket where d2 turns
@@ -132,7 +169,7 @@ RimPoint rim_global(const Rim& rim, const CoreDisk& other) {
   for (int i = 0; i < rim_samples; ++i) {
     const int j = (i + 1) % rim_samples;
     if (s[i].slope < 0.0 && s[j].slope >= 0.0) {
-      const RimPoint r = refine_rim(rim, other, i * rim_step, s[i], (i + 1) * rim_step, s[j]);
+      const RimPoint r = refine_rim(rim, other, {t.cs[i], t.sn[i]}, s[i], {t.cs[j], t.sn[j]}, s[j]);
       if (r.d2 < result.d2) result = r;
     }
   }
@@ -334,8 +371,8 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
   // disjoint and not parallel: a closest pair interior to both faces would need the
   // separation along both axes, so one of the two points is on a rim. Cheap candidates
   // first, each taken only when proven closest: the rim point lowest over the other's face
-  // (a tilted floe resting on another), then the rim minimum next to the direction toward
-  // the other disk (side by side)
+  // (a tilted floe resting on another), then the rim minimum found downhill from the
+  // direction toward the other disk (side by side)
   auto lowest_over = [](const CoreDisk& d, const CoreDisk& o) {
     const double h = (d.centre - o.centre).dot(o.axis);
     return Vec3(d.centre - std::copysign(d.r1, h) * perpendicular_unit(o.axis, d.axis));
@@ -348,9 +385,9 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
   const Vec3 delta = b.centre - a.centre;
   const Rim rim_a = make_rim(a, delta), rim_b = make_rim(b, -delta);
   RimPoint near;
-  if (rim_near_start(rim_a, b, near) && proven_closest(a, b, near.p, near.q))
+  if (rim_downhill(rim_a, b, near) && proven_closest(a, b, near.p, near.q))
     return pair(near.p, near.q);
-  if (rim_near_start(rim_b, a, near) && proven_closest(a, b, near.q, near.p))
+  if (rim_downhill(rim_b, a, near) && proven_closest(a, b, near.q, near.p))
     return pair(near.q, near.p);
 
   // otherwise search both rims whole

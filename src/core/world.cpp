@@ -231,7 +231,9 @@ void World::update_ledger() {
     const ContactStepStats& s = contacts_->stats();
     ledger_.elastic = s.elastic_energy;
     // each force evaluation stands for the span [t - dt/2, t + dt/2] (as in the kicks)
-    ledger_.dissipated_normal += dt * contacts_->damping_power(floes_);
+    const ContactStage::Dissipation d = contacts_->dissipation(floes_, dt);
+    ledger_.dissipated_normal += dt * d.normal;
+    ledger_.dissipated_friction += d.friction;
     ledger_.dissipated_friction += s.friction_loss;
     ledger_.flowed += dt * s.abs_power;
   }
