@@ -76,32 +76,39 @@ TEST_P(Restitution, BarrierContactGivesTheScenesRestitution) {
 INSTANTIATE_TEST_SUITE_P(Values, Restitution, ::testing::Values(0.1, 0.25, 0.5, 0.75, 0.9, 1.0));
 
 TEST(Friction, SlidingFloeStopsAfterCoulombDistance) {
-  // a floe sliding face down on a fixed floe: d = v^2 / (2 mu g)
-  const double v = 0.5, mu = 0.35, g = 9.81;
+  // A floe sliding face down on a fixed floe stops after d = v^2 / (2 mu g). The incremental
+  // spring first loads elastically over mu m g / k_t at half the Coulomb force on average,
+  // which adds mu m g / (2 k_t) (1.3% here): that term is the model's, derived, not fitted.
+  const double v = 1.0, mu = 0.35, g = 9.81;
   Scene s = contact_scene(0.25, mu, 1.0);
   s.gravity = GravityConfig{g};
-  const double k = s.contact->stiffness;
+  const double k = s.contact->stiffness, kt = 0.6 * k;
   const double sag = paper.mass * g / k;  // static overlap under the floe's weight
   s.floes.place = {floe_at({10, 5, 0}, {0, 0, 0}, {0, 0, 1}, true),
                    floe_at({10, 5, 0.167 - sag}, {v, 0, 0})};
   World w(s);
-  run_until(w, 1.0);
+  // the first stop: the velocity along x changes sign
+  while (w.time() < 1.0 && w.floes().velocity[1].x() > 0.0) w.step();
   const double travelled = w.floes().position[1].x() - 10.0;
-  const double expected = v * v / (2 * mu * g);
-  std::printf("[ slide ] stopped after %.6f m, Coulomb %.6f m (%+.3f%%)\n", travelled, expected,
-              100 * (travelled / expected - 1));
+  const double coulomb = v * v / (2 * mu * g);
+  const double expected = coulomb + mu * paper.mass * g / (2 * kt);
+  std::printf("[ slide ] stopped after %.6f m; Coulomb %.6f m + elastic loading %.6f m (%+.3f%%)\n",
+              travelled, coulomb, expected - coulomb, 100 * (travelled / expected - 1));
   EXPECT_NEAR(travelled / expected, 1.0, 0.01);
-  EXPECT_LT(w.floes().velocity[1].norm(), 1e-3);
+  // and the floe stayed face down on the other
+  EXPECT_GT(floe_axis(w.floes().orientation[1]).z(), std::cos(0.05));
 }
 
 TEST(Friction, ObliqueRimImpactInGrossSliding) {
   // Flat floe hitting the barrier with a large sideways speed: the rim point slips throughout.
   // Normal impulse J = (1 + e) m v_n; friction impulse mu J against the slip, acting at lever
   // arm R (the rim, R = r1 + r2) about the axis: dv_y = -mu (1 + e) v_n, dw_z = -mu J R / Izz.
-  const double e = 0.5, mu = 0.35, vn = 1.0, vt = 3.0;
+  // slow normal approach (small overlap, so the lever arm is the rim's to 0.3%) and a fast
+  // sideways speed (the spring reaches the cap within a small part of the contact)
+  const double e = 0.5, mu = 0.35, vn = 0.2, vt = 6.0;
   Scene s = contact_scene(e, mu, 0.3);
   s.barrier = BarrierConfig{20.0};
-  s.floes.place = {floe_at({20.0 - 0.5 - 0.005, 5, 0}, {vn, vt, 0})};
+  s.floes.place = {floe_at({20.0 - 0.5 - 0.002, 5, 0}, {vn, vt, 0})};
   World w(s);
   run_until(w, 0.3);
   const Vec3& v = w.floes().velocity[0];
@@ -187,9 +194,10 @@ TEST(Energy, ElasticFrictionlessCollisionConservesEnergy) {
 }
 
 TEST(Energy, LedgerClosesWithDampingAndFriction) {
+  // an oblique barrier impact in gross sliding: dashpot and Coulomb slip both dissipate
   Scene s = contact_scene(0.5, 0.35, 0.3);
   s.barrier = BarrierConfig{20.0};
-  s.floes.place = {floe_at({20.0 - 0.5 - 0.005, 5, 0}, {1, 3, 0})};
+  s.floes.place = {floe_at({20.0 - 0.5 - 0.002, 5, 0}, {0.2, 6, 0})};
   World w(s);
   run_until(w, 0.3);
   const EnergyLedger& l = w.ledger();

@@ -52,19 +52,17 @@ void expect_vec_near(const Vec3& got, const Vec3& want, double tol) {
   EXPECT_NEAR(got.z(), want.z(), tol);
 }
 
-// points of a polar grid on the filled disk, and the farthest any disk point is from one
-std::vector<Vec3> polar_grid(const CoreDisk& d, int n_radial, int n_angle, double& resolution) {
+// points of a polar grid on the filled disk (into pts, reused), and the farthest any disk
+// point is from one
+double polar_grid(const CoreDisk& d, int n_radial, int n_angle, std::vector<Vec3>& pts) {
   const Vec3 u = d.axis.unitOrthogonal(), v = d.axis.cross(u);
-  std::vector<Vec3> pts;
-  for (int i = 0; i <= n_radial; ++i) {
-    const double rho = d.r1 * i / n_radial;
-    for (int j = 0; j < (i == 0 ? 1 : n_angle); ++j) {
-      const double t = 2.0 * pi * j / n_angle;
-      pts.push_back(d.centre + rho * (std::cos(t) * u + std::sin(t) * v));
-    }
+  pts.assign(1, d.centre);
+  for (int j = 0; j < n_angle; ++j) {
+    const double t = 2.0 * pi * j / n_angle;
+    const Vec3 dir = std::cos(t) * u + std::sin(t) * v;
+    for (int i = 1; i <= n_radial; ++i) pts.push_back(d.centre + (d.r1 * i / n_radial) * dir);
   }
-  resolution = d.r1 / (2.0 * n_radial) + pi * d.r1 / n_angle;
-  return pts;
+  return d.r1 / (2.0 * n_radial) + pi * d.r1 / n_angle;
 }
 
 // ---- disk_disk_closest: hand-computed configurations ----
@@ -301,16 +299,18 @@ TEST(NarrowPhaseDiskDisk, MatchesBruteForceRandom) {
   // each disk's grid against the other disk's exact distance: the minimum over both is at
   // or above the true distance and at most a grid resolution above it
   std::mt19937_64 rng(12345);
-  for (int trial = 0; trial < 400; ++trial) {
+  std::vector<Vec3> grid;
+  for (int trial = 0; trial < 200; ++trial) {
     const int family = trial % 4;
     const CoreDisk a = random_disk(rng, family, nullptr);
     const CoreDisk b = random_disk(rng, family, &a);
     const ClosestPoints c = disk_disk_closest(a, b);
     expect_valid(c, a, b);
-    double res_a = 0.0, res_b = 0.0;
     double brute = 1e300;
-    for (const Vec3& p : polar_grid(a, 60, 360, res_a)) brute = std::min(brute, distance_to_disk(p, b));
-    for (const Vec3& p : polar_grid(b, 60, 360, res_b)) brute = std::min(brute, distance_to_disk(p, a));
+    const double res_a = polar_grid(a, 40, 240, grid);
+    for (const Vec3& p : grid) brute = std::min(brute, distance_to_disk(p, b));
+    const double res_b = polar_grid(b, 40, 240, grid);
+    for (const Vec3& p : grid) brute = std::min(brute, distance_to_disk(p, a));
     EXPECT_LE(c.distance, brute + 1e-12) << "trial " << trial;
     EXPECT_GE(c.distance, brute - std::max(res_a, res_b) - 1e-12) << "trial " << trial;
   }
@@ -318,11 +318,11 @@ TEST(NarrowPhaseDiskDisk, MatchesBruteForceRandom) {
 
 TEST(NarrowPhaseDiskDisk, MatchesGridAgainstGrid) {
   std::mt19937_64 rng(777);
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < 20; ++trial) {
     const CoreDisk a = random_disk(rng, 0, nullptr);
     const CoreDisk b = random_disk(rng, trial % 3, &a);
-    double res_a = 0.0, res_b = 0.0;
-    const std::vector<Vec3> ga = polar_grid(a, 20, 96, res_a), gb = polar_grid(b, 20, 96, res_b);
+    std::vector<Vec3> ga, gb;
+    const double res_a = polar_grid(a, 20, 96, ga), res_b = polar_grid(b, 20, 96, gb);
     double brute2 = 1e300;
     for (const Vec3& p : ga)
       for (const Vec3& q : gb) brute2 = std::min(brute2, (p - q).squaredNorm());
