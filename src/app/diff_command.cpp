@@ -24,7 +24,8 @@ CommandAction add_diff_command(CLI::App& cli) {
   sub->add_option("--max-mean", opt->max_mean, "largest mean absolute difference allowed, in 8-bit levels");
   sub->add_option("--threshold", opt->pixel_threshold, "a pixel differs when a channel differs by more than this (8-bit levels)");
   sub->add_option("--max-fraction", opt->max_fraction, "largest fraction of differing pixels allowed");
-  return [] { return not_available_yet("diff", "the image comparison"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("diff", "the image comparison"); };
 }
 
 }  // namespace pancake::app

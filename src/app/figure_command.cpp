@@ -20,7 +20,8 @@ CommandAction add_figure_command(CLI::App& cli) {
   sub->add_option("NAME", opt->name, "figure name: fig2")->required()->check(CLI::IsMember({"fig2"}));
   sub->add_option("OUT", opt->run_dir, "run folder written by 'pancake run'")->required();
   sub->add_option("-o,--output", opt->output, "image file (.png)")->required();
-  return [] { return not_available_yet("figure", "the OpenGL renderer"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("figure", "the OpenGL renderer"); };
 }
 
 }  // namespace pancake::app

@@ -21,7 +21,8 @@ CommandAction add_plot_command(CLI::App& cli) {
   sub->add_option("OUT", opt->runs, "run folders written by 'pancake run'")->required();
   sub->add_option("-o,--output", opt->output, "figure file: .pdf, .svg (vector) or .png")->required();
   sub->add_option("--smooth", opt->smooth, "smooth over this many seconds (e.g. one wave period, 8 s)");
-  return [] { return not_available_yet("plot", "the PLplot figures"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("plot", "the PLplot figures"); };
 }
 
 }  // namespace pancake::app

@@ -30,7 +30,8 @@ CommandAction add_render_command(CLI::App& cli) {
   sub->add_option("--fps", opt->fps, "video frames per second");
   sub->add_option("--from", opt->from, "first simulated time to render, s");
   sub->add_option("--to", opt->to, "last simulated time to render, s (default: the end)");
-  return [] { return not_available_yet("render", "the OpenGL renderer"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("render", "the OpenGL renderer"); };
 }
 
 }  // namespace pancake::app

@@ -18,7 +18,8 @@ CommandAction add_study_command(CLI::App& cli) {
   auto* sub = cli.add_subcommand("study", "Measure error against run time for each accuracy knob (time step, buoyancy, rotation, contact manifold)");
   sub->add_option("NAME", opt->name, "study name: accuracy")->required()->check(CLI::IsMember({"accuracy"}));
   sub->add_option("-o,--output", opt->output, "folder for the CSV, Markdown table and plots");
-  return [] { return not_available_yet("study", "the accuracy study"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("study", "the accuracy study"); };
 }
 
 }  // namespace pancake::app

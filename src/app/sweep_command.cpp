@@ -23,7 +23,8 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("--vary", opt->vary, "KEY=V1,V2,... e.g. waves.height=3,3.5,4")->required();
   sub->add_option("-o,--output", opt->out, "folder for the runs")->required();
   sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)");
-  return [] { return not_available_yet("sweep", "the parallel sweep"); };
+  // the options must outlive parsing: the action owns them
+  return [opt] { return not_available_yet("sweep", "the parallel sweep"); };
 }
 
 }  // namespace pancake::app

@@ -104,8 +104,7 @@ RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
   const bool start_lo = -at_lo.slope <= at_hi.slope;
   Eigen::Vector2d x = start_lo ? lo : hi;
   RimPoint at_x = start_lo ? at_lo : at_hi;
-  RimPoint best = at_lo.d2 < at_hi.d2 ? at_lo : at_hi;
-  double last_step = 2.0 * std::asin(std::min(1.0, 0.5 * (hi - lo).norm()));
+  double last_step = (hi - lo).norm();  // chord, close enough to the angle
   for (int it = 0; it < 100; ++it) {
     const double step = at_x.curvature > 0.0 ? -at_x.slope / at_x.curvature : 0.0;
     Eigen::Vector2d next = (x + step * Eigen::Vector2d(-x.y(), x.x())).normalized();
@@ -119,7 +118,6 @@ RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
     }
     x = next;
     at_x = rim_point(rim, x.x(), x.y(), other);
-    if (at_x.d2 < best.d2) best = at_x;
     if (at_x.slope == 0.0 || last_step < tol) break;
     if (at_x.slope < 0.0) {
       lo = x;
@@ -128,7 +126,9 @@ RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
     }
     if ((hi - lo).norm() < tol) break;
   }
-  return best;
+  // the last iterate, not the least d2 seen: d2 is flat at the minimum, so round-off in it
+  // would pick a point up to ~1e-9 m off
+  return at_x;
 }
 
 // the local minimum reached from the rim's first direction by stepping downhill, at most
@@ -180,6 +180,20 @@ RimPoint rim_global(const Rim& rim, const CoreDisk& other) {
 Rim make_rim(const CoreDisk& disk, const Vec3& toward) {
   const Vec3 u = perpendicular_unit(toward, disk.axis);
   return {disk.centre, u, disk.axis.cross(u), disk.r1};
+}
+
+// the rim point of disk d lowest over the plane of disk o and its foot on o's face, when d
+// lies wholly on one side of that plane (its rim spans r1 sin(angle) either side of its
+// centre's height) and the foot falls on the face (else the pair would be near, not exact)
+bool rim_over_face(const CoreDisk& d, const CoreDisk& o, double sin_angle, Vec3& low,
+                   Vec3& under) {
+  const double h = (d.centre - o.centre).dot(o.axis);
+  if (std::abs(h) <= d.r1 * sin_angle) return false;
+  low = d.centre - std::copysign(d.r1, h) * perpendicular_unit(o.axis, d.axis);
+  const Vec3 v = low - o.centre;
+  const Vec3 w = v - v.dot(o.axis) * o.axis;
+  under = o.centre + w;
+  return w.squaredNorm() <= o.r1 * o.r1;
 }
 
 // the gap between the two disks' extents along a unit n bounds their distance from below and
@@ -245,7 +259,7 @@ bool disks_intersect(const CoreDisk& a, const CoreDisk& b, const Vec3& cross, Ve
 //   int u^2 = 3 alpha/4 + alpha cos(2 alpha)/2 - 7 sin(2 alpha)/12 - sin(4 alpha)/48
 //   int y^2 = alpha/4 - sin(2 alpha)/6 + sin(4 alpha)/48
 // For small alpha the terms cancel to O(alpha^3 .. alpha^7), so there their Taylor series
-// (sympy) take over; at the switch both agree to ~1e-10 relative.
+// (sympy) take over; at the switch both are good to ~3e-11 relative.
 constexpr double series_below = 0.2;
 
 struct Segment {
@@ -361,7 +375,7 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
   if (b.r1 <= 0.0) return pair(point_disk_closest(b.centre, a), b.centre);
 
   const Vec3 cross = a.axis.cross(b.axis);
-  if (cross.norm() <= parallel_sin) {
+  if (cross.squaredNorm() <= parallel_sin * parallel_sin) {
     const ClosestPoints c = parallel_closest(a, b);
     return pair(c.on_a, c.on_b);
   }
@@ -373,14 +387,12 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
   // first, each taken only when proven closest: the rim point lowest over the other's face
   // (a tilted floe resting on another), then the rim minimum found downhill from the
   // direction toward the other disk (side by side)
-  auto lowest_over = [](const CoreDisk& d, const CoreDisk& o) {
-    const double h = (d.centre - o.centre).dot(o.axis);
-    return Vec3(d.centre - std::copysign(d.r1, h) * perpendicular_unit(o.axis, d.axis));
-  };
-  const Vec3 low_a = lowest_over(a, b), under_a = point_disk_closest(low_a, b);
-  if (proven_closest(a, b, low_a, under_a)) return pair(low_a, under_a);
-  const Vec3 low_b = lowest_over(b, a), under_b = point_disk_closest(low_b, a);
-  if (proven_closest(a, b, under_b, low_b)) return pair(under_b, low_b);
+  const double sin_ab = cross.norm();
+  Vec3 low, under;
+  if (rim_over_face(a, b, sin_ab, low, under) && proven_closest(a, b, low, under))
+    return pair(low, under);
+  if (rim_over_face(b, a, sin_ab, low, under) && proven_closest(a, b, under, low))
+    return pair(under, low);
 
   const Vec3 delta = b.centre - a.centre;
   const Rim rim_a = make_rim(a, delta), rim_b = make_rim(b, -delta);

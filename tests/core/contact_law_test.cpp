@@ -64,7 +64,7 @@ TEST(ContactLaw, NeverPullsAndCapsFriction) {
   EXPECT_NEAR(t.norm(), 0.5, 1e-12);
   EXPECT_LT(t.y(), 0.0);
   EXPECT_TRUE(f.slipping);
-  EXPECT_GT(f.friction_loss, 0.0);
+  EXPECT_TRUE(f.sliding);  // the ledger takes the work of the capped force against the slip
 }
 
 TEST(ContactLaw, StoredTangentialForceTurnsWithTheContact) {

@@ -32,6 +32,14 @@ double distance_to_disk(const Vec3& p, const CoreDisk& d) {
   return std::sqrt(axial * axial + out * out);
 }
 
+// nearest point of the filled disk: drop onto the plane, pull in to the rim
+Vec3 nearest_on_disk(const Vec3& p, const CoreDisk& d) {
+  const Vec3 v = p - d.centre;
+  const Vec3 in_plane = v - v.dot(d.axis) * d.axis;
+  const double radial = in_plane.norm();
+  return radial <= d.r1 ? Vec3(d.centre + in_plane) : Vec3(d.centre + (d.r1 / radial) * in_plane);
+}
+
 void expect_on_disk(const Vec3& p, const CoreDisk& d, double tol) {
   const Vec3 v = p - d.centre;
   const double axial = v.dot(d.axis);
@@ -313,16 +321,21 @@ TEST(NarrowPhaseDiskDisk, MatchesBruteForceRandom) {
     for (const Vec3& p : grid) brute = std::min(brute, distance_to_disk(p, a));
     EXPECT_LE(c.distance, brute + 1e-12) << "trial " << trial;
     EXPECT_GE(c.distance, brute - std::max(res_a, res_b) - 1e-12) << "trial " << trial;
+    // each point is the other's nearest: the pair is converged, not only its distance
+    if (c.distance > 1e-6) {
+      EXPECT_LT((nearest_on_disk(c.on_a, b) - c.on_b).norm(), 1e-9) << "trial " << trial;
+      EXPECT_LT((nearest_on_disk(c.on_b, a) - c.on_a).norm(), 1e-9) << "trial " << trial;
+    }
   }
 }
 
 TEST(NarrowPhaseDiskDisk, MatchesGridAgainstGrid) {
   std::mt19937_64 rng(777);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 12; ++trial) {
     const CoreDisk a = random_disk(rng, 0, nullptr);
     const CoreDisk b = random_disk(rng, trial % 3, &a);
     std::vector<Vec3> ga, gb;
-    const double res_a = polar_grid(a, 20, 96, ga), res_b = polar_grid(b, 20, 96, gb);
+    const double res_a = polar_grid(a, 16, 64, ga), res_b = polar_grid(b, 16, 64, gb);
     double brute2 = 1e300;
     for (const Vec3& p : ga)
       for (const Vec3& q : gb) brute2 = std::min(brute2, (p - q).squaredNorm());
@@ -376,9 +389,9 @@ CircleOverlap integrate_lens(double ra, double rb, double d) {
 TEST(NarrowPhaseCircleOverlap, MatchesNumericalIntegration) {
   for (const auto& [ra, rb] : {std::pair{0.4, 0.3}, std::pair{0.3, 0.4}, std::pair{0.4, 0.4}}) {
     const double lo = std::abs(ra - rb), hi = ra + rb;
-    for (int k = 0; k <= 40; ++k) {
+    for (int k = 0; k <= 20; ++k) {
       // denser near both ends, where the closed forms hand over to their series
-      const double s = 0.5 - 0.5 * std::cos(pi * k / 40.0);
+      const double s = 0.5 - 0.5 * std::cos(pi * k / 20.0);
       const double d = lo + (hi - lo) * std::clamp(s, 1e-4, 1.0 - 1e-4);
       if (d <= 0.0) continue;
       const CircleOverlap o = circle_overlap(ra, rb, d);

@@ -1,0 +1,318 @@
+// The command line through the real binary: --help on every command, exit statuses for a
+// missing or unknown command, the commands not built yet, and `pancake check`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using pancake::testing::CommandResult;
+using pancake::testing::read_file;
+using pancake::testing::run_pancake;
+using pancake::testing::TempDir;
+using pancake::testing::write_file;
+
+namespace {
+
+std::string test_scene(const std::string& name) { return std::string(PANCAKE_TEST_SCENES) + "/" + name; }
+
+// the path as one shell word
+std::string shell_quote(const fs::path& p) {
+  std::string out(1, '\'');
+  for (const char c : p.string()) {
+    if (c == '\'') out.append("'\\''");
+    else out.push_back(c);
+  }
+  out.push_back('\'');
+  return out;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// the 1-based line of the first line of a file containing `part` (0: none)
+int line_of(const fs::path& file, const std::string& part) {
+  std::ifstream in(file);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (contains(line, part)) return n;
+  return 0;
+}
+
+void replace_all(std::string& text, const std::string& from, const std::string& to) {
+  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size())
+    text.replace(at, from.size(), to);
+}
+
+// every path under dir, relative, sorted, with the bytes of each file
+std::vector<std::pair<std::string, std::string>> tree(const fs::path& dir) {
+  std::vector<std::pair<std::string, std::string>> entries;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    entries.emplace_back(fs::relative(e.path(), dir).string(),
+                         e.is_regular_file() ? read_file(e.path()) : std::string("<dir>"));
+  std::sort(entries.begin(), entries.end());
+  return entries;
+}
+
+// ---- --help ----
+
+struct HelpCase {
+  std::string command;
+  std::vector<std::string> options;
+};
+
+void PrintTo(const HelpCase& c, std::ostream* os) { *os << "pancake " << c.command << " --help"; }
+
+class CommandHelp : public ::testing::TestWithParam<HelpCase> {};
+
+TEST_P(CommandHelp, ExitsZeroAndNamesEveryOption) {
+  const HelpCase& c = GetParam();
+  const CommandResult r = run_pancake(c.command + " --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string& option : c.options)
+    EXPECT_TRUE(contains(r.output, option)) << "`pancake " << c.command << " --help` does not name " << option
+                                            << ":\n"
+                                            << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryCommand, CommandHelp,
+    ::testing::Values(
+        HelpCase{"run", {"SCENE", "--output", "--set", "--threads", "--resume", "--force", "--quiet"}},
+        HelpCase{"check", {"SCENE", "--set"}},
+        HelpCase{"render", {"OUT", "--camera", "--frames", "--video", "--size", "--fps", "--from", "--to"}},
+        HelpCase{"plot", {"OUT", "--output", "--smooth"}},
+        HelpCase{"figure", {"NAME", "OUT", "--output"}},
+        HelpCase{"sweep", {"SCENE", "--vary", "--output", "--jobs"}},
+        HelpCase{"study", {"NAME", "--output"}},
+        HelpCase{"diff", {"A", "B", "--out", "--max-mean", "--threshold", "--max-fraction"}}),
+    [](const ::testing::TestParamInfo<HelpCase>& info) { return info.param.command; });
+
+TEST(Cli, TopLevelHelpListsEveryCommand) {
+  const CommandResult r = run_pancake("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* command : {"run", "check", "render", "plot", "figure", "sweep", "study", "diff"})
+    EXPECT_TRUE(contains(r.output, command)) << "pancake --help does not list " << command << ":\n" << r.output;
+}
+
+TEST(Cli, VersionExitsZero) {
+  const CommandResult r = run_pancake("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, PANCAKE_VERSION)) << r.output;
+}
+
+// ---- bad command lines: exit 2 ----
+
+TEST(Cli, NoCommandIsBadInput) {
+  const CommandResult r = run_pancake("");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(r.output.empty()) << "a missing command should say what is wrong";
+}
+
+TEST(Cli, UnknownCommandIsBadInput) {
+  const CommandResult r = run_pancake("frobnicate");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(r.output.empty()) << "an unknown command should say what is wrong";
+}
+
+TEST(Cli, UnknownOptionIsBadInput) {
+  const CommandResult r = run_pancake("check " + test_scene("two_floes.toml") + " --no-such-option");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(Cli, MissingRequiredArgumentIsBadInput) {
+  const CommandResult r = run_pancake("run " + test_scene("two_floes.toml"));  // no -o
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "output")) << r.output;
+}
+
+// ---- commands not built yet: exit 1, say so, write nothing ----
+
+struct NotBuiltCase {
+  std::string name;
+  // arguments with {D} standing for a fresh temporary folder
+  std::string args;
+};
+
+void PrintTo(const NotBuiltCase& c, std::ostream* os) { *os << "pancake " << c.args; }
+
+// the case's arguments with {D} the folder and {S} a valid scene
+std::string not_built_args(const NotBuiltCase& c, const fs::path& dir) {
+  std::string args = c.args;
+  replace_all(args, "{D}", shell_quote(dir));
+  replace_all(args, "{S}", shell_quote(test_scene("two_floes.toml")));
+  return args;
+}
+
+// a finished-looking run folder and two images for the commands to be pointed at
+void not_built_fixture(const TempDir& dir) {
+  write_file(dir / "run" / "run.json", "{}\n");
+  write_file(dir / "a.png", "not really a png");
+  write_file(dir / "b.png", "not really a png either");
+}
+
+class NotBuiltYet : public ::testing::TestWithParam<NotBuiltCase> {};
+
+TEST_P(NotBuiltYet, ExitsOneSaysSoAndWritesNothing) {
+  TempDir dir("pancake-cli-notbuilt");
+  not_built_fixture(dir);
+  const auto before = tree(dir.path());
+  const std::string args = not_built_args(GetParam(), dir.path());
+
+  const CommandResult r = run_pancake(args);
+  EXPECT_LT(r.exit_code, 128)
+      << "pancake " << args << " crashed (signal " << r.exit_code - 128 << "). Known bug: src/app/"
+      << GetParam().name << "_command.cpp returns `[] { ... }` without capturing `opt`, so the options "
+      << "struct that CLI11 writes into is freed before parsing (use after free); capture it: `[opt] { ... }`.";
+  EXPECT_EQ(r.exit_code, 1) << "pancake " << args << "\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "not available yet")) << r.output;
+  EXPECT_EQ(tree(dir.path()), before) << "pancake " << args << " wrote something";
+}
+
+const auto kNotBuiltCases = ::testing::Values(
+    NotBuiltCase{"render", "render {D}/run --frames {D}/frames --video {D}/v.mp4"},
+    NotBuiltCase{"plot", "plot {D}/run -o {D}/force.png"},
+    NotBuiltCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
+    NotBuiltCase{"sweep", "sweep {S} --vary contact.restitution=0.2,0.5 -o {D}/sweep"},
+    NotBuiltCase{"study", "study accuracy -o {D}/study"},
+    NotBuiltCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"});
+std::string not_built_name(const ::testing::TestParamInfo<NotBuiltCase>& info) { return info.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYet, kNotBuiltCases, not_built_name);
+
+// the same under valgrind, which sees a use after free whether or not it happens to crash
+class NotBuiltYetMemcheck : public ::testing::TestWithParam<NotBuiltCase> {};
+
+TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
+  if (pancake::testing::run_command("command -v valgrind >/dev/null").exit_code != 0)
+    GTEST_SKIP() << "valgrind is not installed";
+  TempDir dir("pancake-cli-memcheck");
+  not_built_fixture(dir);
+  const std::string args = not_built_args(GetParam(), dir.path());
+  const CommandResult r = pancake::testing::run_command(
+      "valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) + "' " + args + " </dev/null");
+  EXPECT_NE(r.exit_code, 99)
+      << "valgrind found memory errors in `pancake " << args << "`. Known bug: src/app/" << GetParam().name
+      << "_command.cpp returns `[] { ... }` without capturing `opt`; the options struct CLI11 writes into "
+      << "is freed when add_" << GetParam().name << "_command returns. Fix: `return [opt] { ... };`\n"
+      << r.output.substr(0, 600);
+  if (r.exit_code != 99) {
+    EXPECT_EQ(r.exit_code, 1) << r.output.substr(0, 600);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYetMemcheck, kNotBuiltCases, not_built_name);
+
+TEST(CheckMemcheck, ValidSceneWithOverridesHasNoMemoryErrors) {
+  if (pancake::testing::run_command("command -v valgrind >/dev/null").exit_code != 0)
+    GTEST_SKIP() << "valgrind is not installed";
+  const CommandResult r = pancake::testing::run_command(
+      "valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) + "' check " +
+      shell_quote(test_scene("two_floes.toml")) + " --set contact.friction=0.5 --set gravity.g=9.81 </dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 1500);
+}
+
+// ---- pancake check ----
+
+TEST(Check, ValidScenePrintsEffectsAndDerivedQuantities) {
+  const CommandResult r = run_pancake("check " + test_scene("two_floes.toml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "valid")) << r.output;
+  EXPECT_TRUE(contains(r.output, "effects: contact")) << r.output;
+  for (const char* quantity : {"R1", "R2", "volume", "mass", "contact period", "time step"})
+    EXPECT_TRUE(contains(r.output, quantity)) << "pancake check does not print " << quantity << ":\n" << r.output;
+  // the paper's floe: d = 1 m, h = 0.167 m: R2 = h/2, R1 = d/2 - R2
+  EXPECT_TRUE(contains(r.output, "0.0835 m")) << r.output;
+  EXPECT_TRUE(contains(r.output, "0.4165 m")) << r.output;
+}
+
+TEST(Check, SceneWithoutEffectsSaysNone) {
+  TempDir dir("pancake-cli-check");
+  const fs::path scene = write_file(dir / "free.toml",
+                                    "[run]\nduration = 0.1\n[domain]\nlength = 10.0\nwidth = 5.0\n"
+                                    "[[floes.place]]\nposition = [5.0, 2.0, 0.0]\n");
+  const CommandResult r = run_pancake("check " + shell_quote(scene));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "effects: none")) << r.output;
+}
+
+TEST(Check, OverrideSwitchesAnEffectOn) {
+  const CommandResult r = run_pancake("check " + test_scene("two_floes.toml") + " --set gravity.g=9.81");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "gravity")) << r.output;
+}
+
+TEST(Check, TypoNamesTheKeyItsLineAndTheNearestKey) {
+  const fs::path scene = test_scene("typo.toml");
+  const int line = line_of(scene, "stifness =");
+  ASSERT_GT(line, 0) << "tests/scenes/typo.toml must contain `stifness`";
+  const CommandResult r = run_pancake("check " + shell_quote(scene));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "contact.stifness")) << r.output;
+  EXPECT_TRUE(contains(r.output, ":" + std::to_string(line) + ":")) << "line " << line << " not named:\n"
+                                                                      << r.output;
+  EXPECT_TRUE(contains(r.output, "stiffness")) << r.output;
+  EXPECT_TRUE(contains(r.output, "contact.stiffness")) << "no suggestion for the typo:\n" << r.output;
+}
+
+TEST(Check, NegativeThicknessNamesTheKey) {
+  const fs::path scene = test_scene("negative_thickness.toml");
+  const int line = line_of(scene, "thickness = -");
+  ASSERT_GT(line, 0);
+  const CommandResult r = run_pancake("check " + shell_quote(scene));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "floes.thickness")) << r.output;
+  EXPECT_TRUE(contains(r.output, ":" + std::to_string(line) + ":")) << r.output;
+}
+
+TEST(Check, MissingFileNamesThePath) {
+  TempDir dir("pancake-cli-check");
+  const fs::path missing = dir / "no_such_scene.toml";
+  const CommandResult r = run_pancake("check " + shell_quote(missing));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, missing.string())) << r.output;
+}
+
+TEST(Check, InvalidTomlIsBadInput) {
+  TempDir dir("pancake-cli-check");
+  const fs::path scene = write_file(dir / "broken.toml", "[run\nduration = 1\n");
+  const CommandResult r = run_pancake("check " + shell_quote(scene));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, scene.string())) << r.output;
+}
+
+struct BadOverride {
+  std::string name;
+  std::string assignment;
+  std::string named;  // what the message must contain
+};
+
+void PrintTo(const BadOverride& c, std::ostream* os) { *os << "--set " << c.assignment; }
+
+class CheckBadOverride : public ::testing::TestWithParam<BadOverride> {};
+
+TEST_P(CheckBadOverride, ExitsTwoNamingIt) {
+  const BadOverride& c = GetParam();
+  const CommandResult r = run_pancake("check " + test_scene("two_floes.toml") + " --set '" + c.assignment + "'");
+  EXPECT_EQ(r.exit_code, 2) << "--set " << c.assignment << "\n" << r.output;
+  EXPECT_TRUE(contains(r.output, c.named)) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Overrides, CheckBadOverride,
+    ::testing::Values(BadOverride{"UnknownKey", "contact.stifness=1e5", "contact.stifness"},
+                      BadOverride{"UnknownTable", "wave.height=3", "wave"},
+                      BadOverride{"OutOfRange", "contact.restitution=1.5", "contact.restitution"},
+                      BadOverride{"Negative", "floes.thickness=-0.1", "floes.thickness"},
+                      BadOverride{"WrongType", "contact.stiffness=stiff", "contact.stiffness"},
+                      BadOverride{"NoEquals", "contact.stiffness", "contact.stiffness"},
+                      BadOverride{"NotAKey", "contact..stiffness=1", "contact..stiffness"}),
+    [](const ::testing::TestParamInfo<BadOverride>& info) { return info.param.name; });
+
+}  // namespace
