@@ -266,7 +266,9 @@ struct Segment {
   double area, u1, u2, y2;
 };
 
-Segment unit_segment(double alpha) {
+// from the half angle's sine and cosine (the half chord and the chord's offset over r)
+Segment unit_segment(double s, double c) {
+  const double alpha = std::atan2(s, c);
   if (alpha < series_below) {
     const double a2 = alpha * alpha, a3 = a2 * alpha, a5 = a3 * a2, a7 = a5 * a2;
     const double area =
@@ -282,8 +284,7 @@ Segment unit_segment(double alpha) {
               a2 * (-4.0 / 63 + a2 * (2.0 / 135 + a2 * (-68.0 / 31185 + a2 * 124.0 / 552825))));
     return {area, u1, u2, y2};
   }
-  const double s = std::sin(alpha), c = std::cos(alpha);
-  const double s2 = std::sin(2.0 * alpha), c2 = std::cos(2.0 * alpha), s4 = std::sin(4.0 * alpha);
+  const double s2 = 2.0 * s * c, c2 = (c - s) * (c + s), s4 = 2.0 * s2 * c2;
   return {alpha - 0.5 * s2, s - s * s * s / 3.0 - alpha * c,
           0.75 * alpha + 0.5 * alpha * c2 - 7.0 / 12.0 * s2 - s4 / 48.0,
           0.25 * alpha - s2 / 6.0 + s4 / 48.0};
@@ -427,14 +428,19 @@ CircleOverlap circle_overlap(double r_a, double r_b, double d) {
     o.i_along = o.i_across = 0.25 * pi * r * r * r * r;
     return o;
   }
-  // lens: the segment of a beyond the radical line x = x_r plus the segment of b before it.
-  // Half chord by Heron's formula and half angles by atan2, both accurate for thin lenses.
-  const double x_r = 0.5 * (d + (r_a - r_b) * (r_a + r_b) / d);
-  const double chord2 =
-      (-d + r_a + r_b) * (d + r_a - r_b) * (d - r_a + r_b) * (d + r_a + r_b) / (4.0 * d * d);
+  // lens: the segment of a beyond the radical line x = x_r plus the segment of b before it,
+  // the half chord by Heron's formula and the half angles by atan2 (accurate for thin lenses).
+  // Each factor is a difference of inputs taken once, so d near 0, |r_a - r_b| or r_a + r_b
+  // loses nothing; the half angles' (sin, cos) are normalised so that they agree.
+  const double sum = r_a + r_b, diff = r_a - r_b;
+  const double x_r = 0.5 * (d + diff * sum / d);
+  const double chord2 = (sum - d) * (sum + d) * (d - diff) * (d + diff) / (4.0 * d * d);
   const double half_chord = std::sqrt(std::max(0.0, chord2));
-  const Segment sa = unit_segment(std::atan2(half_chord, x_r));
-  const Segment sb = unit_segment(std::atan2(half_chord, d - x_r));
+  auto segment = [&](double offset) {
+    const double len = std::sqrt(half_chord * half_chord + offset * offset);
+    return unit_segment(half_chord / len, offset / len);
+  };
+  const Segment sa = segment(x_r), sb = segment(d - x_r);
   const double a2 = r_a * r_a, b2 = r_b * r_b;
   o.area = a2 * sa.area + b2 * sb.area;
   if (!(o.area > 0.0)) return CircleOverlap{};

@@ -66,7 +66,9 @@ struct ContactGeometry {
 
 // Contact between floes a and b (b's centre already shifted across the periodic seam).
 // parallel_cos: |axis_a . axis_b| at or above which faces count as parallel and a manifold is
-// built over the overlap of the two faces (projected on the mid plane).
+// built over the overlap of the two faces (projected on the mid plane): 4 points of weight 1/4
+// with the overlap's area, centroid and second moments, normal along the mean axis, each
+// with the overlap between the two core planes along that normal. Otherwise one point.
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos);
 

@@ -167,9 +167,9 @@ TEST_P(NotBuiltYet, ExitsOneSaysSoAndWritesNothing) {
 
   const CommandResult r = run_pancake(args);
   EXPECT_LT(r.exit_code, 128)
-      << "pancake " << args << " crashed (signal " << r.exit_code - 128 << "). Known bug: src/app/"
-      << GetParam().name << "_command.cpp returns `[] { ... }` without capturing `opt`, so the options "
-      << "struct that CLI11 writes into is freed before parsing (use after free); capture it: `[opt] { ... }`.";
+      << "pancake " << args << " crashed (signal " << r.exit_code - 128 << "). Likely cause (seen before): "
+      << "src/app/" << GetParam().name << "_command.cpp returns an action that does not own `opt`, so the "
+      << "options struct CLI11 writes into is freed before parsing (use after free); `return [opt] { ... };`.";
   EXPECT_EQ(r.exit_code, 1) << "pancake " << args << "\n" << r.output;
   EXPECT_TRUE(contains(r.output, "not available yet")) << r.output;
   EXPECT_EQ(tree(dir.path()), before) << "pancake " << args << " wrote something";
@@ -198,9 +198,10 @@ TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
   const CommandResult r = pancake::testing::run_command(
       "valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) + "' " + args + " </dev/null");
   EXPECT_NE(r.exit_code, 99)
-      << "valgrind found memory errors in `pancake " << args << "`. Known bug: src/app/" << GetParam().name
-      << "_command.cpp returns `[] { ... }` without capturing `opt`; the options struct CLI11 writes into "
-      << "is freed when add_" << GetParam().name << "_command returns. Fix: `return [opt] { ... };`\n"
+      << "valgrind found memory errors in `pancake " << args << "`. Likely cause (seen before): src/app/"
+      << GetParam().name << "_command.cpp returns an action that does not own `opt`; the options struct "
+      << "CLI11 writes into is freed when add_" << GetParam().name << "_command returns. Fix: "
+      << "`return [opt] { ... };`\n"
       << r.output.substr(0, 600);
   if (r.exit_code != 99) {
     EXPECT_EQ(r.exit_code, 1) << r.output.substr(0, 600);

@@ -532,9 +532,9 @@ TEST(RunRefuses, NegativeThreadCount) {
   TempDir dir("pancake-run-refuse");
   const CommandResult r = run_scene(test_scene("two_floes.toml"), dir / "out", "-q --threads -2");
   EXPECT_EQ(r.exit_code, 2)
-      << "`pancake run --threads -2` was accepted (it silently runs with the scene's run.threads). Bug: "
-         "src/app/run_command.cpp uses -1 as the 'from the scene' sentinel and does not check --threads; "
-         "fix: ->check(CLI::NonNegativeNumber) on the option (or a std::optional<int>).\n"
+      << "`pancake run --threads -2` was accepted (it silently runs with the scene's run.threads): "
+         "src/app/run_command.cpp uses -1 as the 'from the scene' sentinel, so --threads needs "
+         "->check(CLI::NonNegativeNumber).\n"
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "out")) << "a refused command line wrote the output folder";
 }
