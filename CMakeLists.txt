@@ -87,6 +87,7 @@ target_link_libraries(pancake PRIVATE pancake_lib)
 
 # shaders are found at run time next to the binary (installed) or in the source tree
 add_custom_command(TARGET pancake POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory $<TARGET_FILE_DIR:pancake>/shaders
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/shaders $<TARGET_FILE_DIR:pancake>/shaders)
 
 install(TARGETS pancake RUNTIME DESTINATION bin)
