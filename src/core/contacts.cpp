@@ -20,7 +20,7 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   candidate_geometry_.resize(nc);
 
   // narrow phase: each candidate on its own, so threads cannot change the result
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc > 256)
   for (std::size_t k = 0; k < nc; ++k) {
     const CandidatePair& p = candidates_[k];
     if (floes.fixed[p.a] && floes.fixed[p.b]) {
@@ -56,7 +56,8 @@ bool key_less(std::uint32_t a1, std::uint32_t b1, std::uint32_t a2, std::uint32_
   return a1 < a2 || (a1 == a2 && b1 < b2);
 }
 
-// carry the stored tangential forces over a change in the number of points, keeping their sum
+// carry the stored springs (per unit weight) over a change in the number of points: each new
+// point takes their mean
 void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_contact_points>& t) {
   for (auto& v : t) v.setZero();
   if (old.count == count) {
@@ -65,7 +66,7 @@ void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_
   }
   Vec3 sum = Vec3::Zero();
   for (int i = 0; i < old.count; ++i) sum += old.tangential[i];
-  for (int i = 0; i < count; ++i) t[i] = sum / count;
+  for (int i = 0; i < count; ++i) t[i] = sum / std::max(1, static_cast<int>(old.count));
 }
 
 }  // namespace
@@ -108,8 +109,12 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
     for (int p = 0; p < c.geometry.count; ++p) {
       const ContactPoint& cp = c.geometry.points[p];
       const bool new_point = !(was_touching & (1u << p));
-      const PointForce f =
-          contact_point_force(law_, cp, viscosity, ma, mb, dt, new_point, rec.tangential[p]);
+      // the record keeps each point's spring per unit weight, so that a point whose share of
+      // the contact changes (the face manifold handing over to the single point) keeps a
+      // spring of matching stiffness and finite energy
+      Vec3 tangential = cp.weight * rec.tangential[p];
+      const PointForce f = contact_point_force(law_, cp, viscosity, ma, mb, dt, new_point, tangential);
+      rec.tangential[p] = cp.weight > 0.0 ? Vec3(tangential / cp.weight) : Vec3::Zero();
       if (cp.overlap > 0.0) rec.touching |= static_cast<std::uint8_t>(1u << p);
       floes.force[c.a] -= f.force_on_b;
       floes.torque[c.a] -= (cp.point - ma.centre).cross(f.force_on_b);
@@ -139,6 +144,16 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
     next_history_.push_back(rec);
   }
   history_.swap(next_history_);
+}
+
+void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
+  // more than 45 degrees from the horizontal: one floe lies on the other
+  for (const Active& c : active_) {
+    if (c.barrier || c.geometry.count == 0) continue;
+    const double nz = c.geometry.points[0].normal.z();
+    if (nz > std::sqrt(0.5)) covered[c.b] = 1;
+    else if (nz < -std::sqrt(0.5)) covered[c.a] = 1;
+  }
 }
 
 ContactStage::Dissipation ContactStage::dissipation(const FloeArrays& floes, double dt) const {

@@ -25,8 +25,15 @@ struct ContactRecord {
   std::uint32_t id_b = 0;  // barrier_id for the barrier
   std::uint8_t count = 0;  // contact points last step
   std::uint8_t touching = 0;  // bit p: point p had a positive overlap last step
-  // N, stored spring force on b per point (Eigen does not zero on construction: we do)
-  std::array<Vec3, max_contact_points> tangential{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  // N, stored tangential spring force on b per point, per unit of the point's weight
+  // (Eigen does not zero on construction: we do)
+  std::array<Vec3, max_contact_points> tangential = zero_points();
+
+  static std::array<Vec3, max_contact_points> zero_points() {
+    std::array<Vec3, max_contact_points> z;
+    for (auto& v : z) v.setZero();
+    return z;
+  }
 };
 
 // sums over the contacts of one step
@@ -62,6 +69,10 @@ class ContactStage {
     double friction = 0.0;  // J this step
   };
   Dissipation dissipation(const FloeArrays& floes, double dt) const;
+
+  // covered[i] = 1 for each floe with another floe pressed under it (a contact whose normal
+  // points mostly up from the other floe to it): the interior of a pile gets no drag
+  void mark_covered(std::vector<std::uint8_t>& covered) const;
 
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }

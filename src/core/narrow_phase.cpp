@@ -314,42 +314,146 @@ void plane_frame(const Vec3& n, const Vec3& w, Vec3& f1, Vec3& f2) {
   f2 = n.cross(f1);
 }
 
-// face-to-face manifold of two nearly parallel floes over the overlap of their faces
-// projected on the mid plane (normal m, from a to b); false when the faces do not overlap
+// Raw moments (area, first, second) of the part of a planar region where the linear field
+// f(u, v) = f0 + fu u + fv v is positive. The region is the overlap of circle a (centre 0,
+// radius ra) and circle b (centre (d, 0), radius rb), or the smaller circle when one holds
+// the other. Each piece of the region is swept by chords across u, parametrised by the angle
+// on the circle that bounds it (u = c + r cos t, half-width r sin t, du = r sin t dt), which
+// makes the integrand smooth at the tips; each chord, clipped by the line f = 0, has
+// closed-form moments in v. Gauss-Legendre with 8 nodes per piece.
+struct RegionMoments {
+  double area = 0, u = 0, v = 0, uu = 0, uv = 0, vv = 0;
+};
+
+RegionMoments positive_part_moments(double ra, double rb, double d, double f0, double fu, double fv) {
+  static constexpr double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                   -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                   0.7966664774136267,  0.9602898564975363};
+  static constexpr double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                   0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                   0.2223810344533745, 0.1012285362903763};
+  RegionMoments m;
+  // pressed everywhere (the field is positive on a whole circle holding the region): the
+  // closed forms of the overlap
+  const double grad = std::hypot(fu, fv);
+  if (f0 - ra * grad > 0.0 || f0 + fu * d - rb * grad > 0.0) {
+    const CircleOverlap o = circle_overlap(ra, rb, d);
+    m.area = o.area;
+    m.u = o.area * o.centroid_x;
+    m.uu = o.i_along + o.area * o.centroid_x * o.centroid_x;
+    m.vv = o.i_across;
+    return m;
+  }
+  // one piece: u = c + sign r cos t for t in [0, t_max]
+  auto piece = [&](double c, double sign, double r, double t_max) {
+    const double h = 0.5 * t_max;
+    for (int k = 0; k < 8; ++k) {
+      const double t = h * (gx[k] + 1.0);
+      const double u = c + sign * r * std::cos(t);
+      const double w = r * std::sin(t);
+      const double jac = gw[k] * h * r * std::sin(t);
+      double lo = -w, hi = w;
+      const double g = f0 + fu * u;
+      if (std::abs(fv) > 1e-300) {
+        const double cut = -g / fv;
+        if (fv > 0.0) lo = std::max(lo, cut);
+        else hi = std::min(hi, cut);
+      } else if (g <= 0.0) {
+        continue;
+      }
+      if (hi <= lo) continue;
+      const double len = hi - lo, sv = 0.5 * (hi * hi - lo * lo), svv = (hi * hi * hi - lo * lo * lo) / 3.0;
+      m.area += jac * len;
+      m.u += jac * u * len;
+      m.v += jac * sv;
+      m.uu += jac * u * u * len;
+      m.uv += jac * u * sv;
+      m.vv += jac * svv;
+    }
+  };
+  if (d + std::min(ra, rb) <= std::max(ra, rb)) {
+    // one circle inside the other: the smaller one, whole
+    if (ra <= rb) piece(0.0, 1.0, ra, pi);
+    else piece(d, 1.0, rb, pi);
+    return m;
+  }
+  if (d >= ra + rb) return m;
+  const double uc = (d * d + ra * ra - rb * rb) / (2.0 * d);  // the chord through the corners
+  piece(0.0, 1.0, ra, std::acos(std::clamp(uc / ra, -1.0, 1.0)));
+  piece(d, -1.0, rb, std::acos(std::clamp((d - uc) / rb, -1.0, 1.0)));
+  return m;
+}
+
+// Face-to-face manifold of two nearly parallel floes. The contact is a pressure proportional
+// to the overlap delta(p) over the part of the faces' overlap (projected on the mid plane,
+// normal m from a to b) where delta > 0. Four points with that part's area, centroid and
+// second moments carry it: they
+// integrate the linear delta exactly (force and moment), and as the floe tilts the part
+// shrinks toward the loaded edge, so the points follow the support out to the overlap's
+// boundary. Overlaps are measured along the mean axis m and the force acts along `normal`
+// (the mean axis too: the closest-point direction, which flips between the two faces, made
+// the energy balance worse where floes land tilted). False when nothing is pressed.
 bool face_manifold(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b, const Vec3& m,
-                   ContactGeometry& g) {
+                   const Vec3& normal, double weight, ContactGeometry& g) {
   const Vec3 mid = 0.5 * (a.centre + b.centre);
   const Vec3 pa = a.centre - (a.centre - mid).dot(m) * m;
   const Vec3 pb = b.centre - (b.centre - mid).dot(m) * m;
   const Vec3 line = pb - pa;
   const double d = line.norm();
-  const CircleOverlap region = circle_overlap(a.r1, b.r1, d);
-  if (!(region.area > 0.0)) return false;
+  if (d >= a.r1 + b.r1) return false;
 
   // world y fixes the frame: degenerate only for floes standing with faces across the width
   Vec3 f1, f2;
   plane_frame(m, Vec3::UnitY(), f1, f2);
-  const Vec3 e = d > 0.0 ? Vec3(line / d) : f1;
-  const Vec3 centroid = pa + region.centroid_x * e;
-  // covariance = (i_along e e^T + i_across e_perp e_perp^T) / area, written in (f1, f2)
-  const double ex = e.dot(f1), ey = e.dot(f2);
-  const double va = region.i_along / region.area, vc = region.i_across / region.area;
-  const auto offsets = quadrature_offsets(f1, f2, va * ex * ex + vc * ey * ey,
-                                          (va - vc) * ex * ey, va * ey * ey + vc * ex * ex);
+  const Vec3 e = d > 1e-12 * (a.r1 + b.r1) ? Vec3(line / d) : f1;
+  const Vec3 e_across = m.cross(e);
 
   // |m . axis| >= 1/sqrt(2) since m is the mean of the sign-aligned axes: no division by 0
   const double ma = m.dot(a.axis), mb = m.dot(b.axis);
   const double reach = r2a + r2b;
-  g.count = 4;
+  // overlap at p: the ray p + t m meets plane a at t_a and plane b at t_b
+  auto overlap_at = [&](const Vec3& p, double& t_a) {
+    t_a = (a.centre - p).dot(a.axis) / ma;
+    const double t_b = (b.centre - p).dot(b.axis) / mb;
+    return reach - (t_b - t_a);
+  };
+  double t;
+  const double f0 = overlap_at(pa, t);
+  const double fu = overlap_at(pa + e, t) - f0;
+  const double fv = overlap_at(pa + e_across, t) - f0;
+  const RegionMoments r = positive_part_moments(a.r1, b.r1, d, f0, fu, fv);
+  const double full = circle_overlap(a.r1, b.r1, d).area;
+  if (!(r.area > 1e-12 * full)) return false;
+  // the pressure k delta / full: a flat stack has stiffness k, and the elastic energy
+  // (k / full) int delta^2 / 2 over the pressed part is the potential of these forces while
+  // the overlap keeps its shape (delta vanishes where the pressed part grows or shrinks)
+  weight *= std::min(1.0, r.area / full);
+
+  const double cu = r.u / r.area, cv = r.v / r.area;
+  const double suu = r.uu / r.area - cu * cu, suv = r.uv / r.area - cu * cv, svv = r.vv / r.area - cv * cv;
+  const Vec3 centroid = pa + cu * e + cv * e_across;
+  // covariance written in (f1, f2)
+  const double e1 = e.dot(f1), e2 = e.dot(f2), x1 = e_across.dot(f1), x2 = e_across.dot(f2);
+  const double c11 = suu * e1 * e1 + 2 * suv * e1 * x1 + svv * x1 * x1;
+  const double c12 = suu * e1 * e2 + suv * (e1 * x2 + x1 * e2) + svv * x1 * x2;
+  const double c22 = suu * e2 * e2 + 2 * suv * e2 * x2 + svv * x2 * x2;
+  const auto offsets = quadrature_offsets(f1, f2, c11, c12, c22);
+
   for (int i = 0; i < 4; ++i) {
     const Vec3 p = centroid + offsets[i];
-    // the ray p + t m meets plane a at t_a and plane b at t_b
-    const double t_a = (a.centre - p).dot(a.axis) / ma;
-    const double t_b = (b.centre - p).dot(b.axis) / mb;
-    const double overlap = reach - (t_b - t_a);
-    g.points[i] = {p + (t_a + r2a - 0.5 * overlap) * m, m, overlap, 0.25};
+    double t_a;
+    const double overlap = overlap_at(p, t_a);
+    g.points[g.count++] = {p + (t_a + r2a - 0.5 * overlap) * m, normal, overlap, 0.25 * weight};
   }
   return true;
+}
+
+// share of a contact carried by the single closest-point contact, from the angle (rad) by
+// which the pair is off face to face: 0 up to half the face angle, 1 from the face angle on,
+// smooth between, so nothing jumps when a tilting floe goes from face contact to rim contact
+double single_point_share(double angle, double face_angle) {
+  const double s = std::clamp((angle - 0.5 * face_angle) / (0.5 * face_angle), 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
 }
 
 }  // namespace
@@ -481,12 +585,20 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   }
   if (mean.dot(n) < 0.0) mean = -mean;
 
-  // face to face: parallel axes, and the closest direction along them (not side by side)
-  if (parallel && mean.dot(n) >= parallel_cos && face_manifold(a, r2a, b, r2b, mean, g)) return g;
-
+  // face to face: parallel axes, and the closest direction along them (not side by side);
+  // between half the face angle and the face angle the manifold hands over to the single point
   const double overlap = reach - cp.distance;
+  const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, 1.0};
+  const double face_angle = std::acos(std::clamp(parallel_cos, -1.0, 1.0));
+  const double off_face = std::max(std::acos(std::min(1.0, std::abs(cos_ab))),
+                                   std::acos(std::clamp(mean.dot(n), -1.0, 1.0)));
+  const double share = single_point_share(off_face, face_angle);
+  if (share < 1.0 && face_manifold(a, r2a, b, r2b, mean, mean, 1.0 - share, g)) {
+    if (share > 0.0) g.points[g.count++] = {single.point, single.normal, single.overlap, share};
+    return g;
+  }
   g.count = 1;
-  g.points[0] = {cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, 1.0};
+  g.points[0] = single;
   return g;
 }
 
@@ -498,26 +610,40 @@ ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane
   if (cp.distance >= r2a) return g;
   g.cores_intersect = cp.distance <= 0.0;
   const Vec3 ex = Vec3::UnitX();
+  const double overlap = r2a - cp.distance;
+  const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, 1.0};
 
-  if (a.r1 > 0.0 && std::abs(a.axis.x()) >= parallel_cos) {
-    // flat against the wall: the disk's second moment pi r1^4 / 4 over its area puts the
-    // points at r1 / sqrt(2) along two face axes (world z fixes them)
+  const double face_angle = std::acos(std::clamp(parallel_cos, -1.0, 1.0));
+  const double share = single_point_share(std::acos(std::min(1.0, std::abs(a.axis.x()))), face_angle);
+  if (a.r1 > 0.0 && share < 1.0) {
+    // nearly flat against the wall: the pressed part of the face (where r2 reaches past the
+    // wall), world z fixing the face's frame, carried by four points as in face_manifold
     Vec3 f1, f2;
     plane_frame(a.axis, Vec3::UnitZ(), f1, f2);
-    const double s = a.r1 / std::numbers::sqrt2;
-    const std::array<Vec3, 4> offsets{s * f1, -s * f1, s * f2, -s * f2};
-    g.count = 4;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3 q = a.centre + offsets[i];
-      const double overlap = r2a - (plane_x - q.x());
-      g.points[i] = {q + (r2a - 0.5 * overlap) * ex, ex, overlap, 0.25};
+    const double f0 = r2a - (plane_x - a.centre.x());
+    const RegionMoments r = positive_part_moments(a.r1, a.r1, 0.0, f0, f1.x(), f2.x());
+    const double full = std::numbers::pi * a.r1 * a.r1;
+    if (r.area > 1e-12 * full) {
+      const double pressed = std::min(1.0, r.area / full);
+      const double cu = r.u / r.area, cv = r.v / r.area;
+      const auto offsets = quadrature_offsets(f1, f2, r.uu / r.area - cu * cu, r.uv / r.area - cu * cv,
+                                              r.vv / r.area - cv * cv);
+      const Vec3 centroid = a.centre + cu * f1 + cv * f2;
+      for (int i = 0; i < 4; ++i) {
+        const Vec3 q = centroid + offsets[i];
+        const double o = r2a - (plane_x - q.x());
+        g.points[g.count++] = {q + (r2a - 0.5 * o) * ex, ex, o, 0.25 * (1.0 - share) * pressed};
+      }
+      if (share > 0.0) {
+        ContactPoint s = single;
+        s.weight = share;
+        g.points[g.count++] = s;
+      }
+      return g;
     }
-    return g;
   }
-
-  const double overlap = r2a - cp.distance;
   g.count = 1;
-  g.points[0] = {cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, 1.0};
+  g.points[0] = single;
   return g;
 }
 

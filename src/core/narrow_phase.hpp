@@ -55,7 +55,8 @@ struct ContactPoint {
   double weight;   // share of the pair's stiffness carried by this point; weights sum to 1
 };
 
-inline constexpr int max_contact_points = 4;
+// a face manifold of four points, plus the single point while the two hand over
+inline constexpr int max_contact_points = 5;
 
 struct ContactGeometry {
   int count = 0;  // 0: not touching

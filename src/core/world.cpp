@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/effects/buoyancy.hpp"
+#include "core/effects/drag.hpp"
 #include "core/effects/gravity.hpp"
 #include "core/errors.hpp"
 #include "core/placement.hpp"
@@ -99,7 +101,17 @@ World::World(const Scene& scene)
     contacts_ = std::make_unique<ContactStage>(contact_law_for(*scene.contact), shape_, mass_,
                                                scene.domain.width, barrier, face_parallel_cos);
   }
+  // the water's effects feel gravity's g (or the standard one when the scene has none)
+  const double g = scene.gravity ? scene.gravity->g : 9.81;
+  Wave wave;
+  wave.g = g;
+  if (scene.waves) {
+    wave.height = scene.waves->height;
+    wave.length = scene.waves->length;
+  }
   if (scene.gravity) effects_.push_back(std::make_unique<Gravity>(scene.gravity->g));
+  if (scene.water) effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave, g));
+  if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave));
   for (const auto& e : effects_) times_.effects.emplace_back(e->name(), 0.0);
 
   compute_forces();
@@ -195,7 +207,11 @@ void World::contact_forces() {
 }
 
 void World::apply_effects() {
-  const EffectContext ctx{time_ + dt_.chosen, dt_.chosen, &mass_};
+  if (effects_.empty()) return;
+  covered_.assign(floes_.size(), 0);
+  if (contacts_) contacts_->mark_covered(covered_);
+  const EffectContext ctx{time_ + dt_.chosen, dt_.chosen, &mass_, &predicted_velocity_,
+                          &predicted_angular_velocity_, &covered_};
   for (std::size_t e = 0; e < effects_.size(); ++e) {
     const auto t0 = Clock::now();
     effects_[e]->apply(ctx, floes_);
@@ -236,6 +252,13 @@ void World::update_ledger() {
     ledger_.dissipated_friction += d.friction;
     ledger_.dissipated_friction += s.friction_loss;
     ledger_.flowed += dt * s.abs_power;
+  }
+  // work of the effects accounted by work, at the velocities after the last kick
+  for (const auto& e : effects_) {
+    if (e->ledger_term() == LedgerTerm::potential) continue;
+    const double p = e->power(floes_);
+    (e->ledger_term() == LedgerTerm::buoyancy ? ledger_.work_buoyancy : ledger_.work_drag) += dt * p;
+    ledger_.flowed += dt * std::abs(p);
   }
   times_.ledger += seconds_since(t0);
 }

@@ -107,6 +107,7 @@ class World {
   double previous_potential_ = 0.0;
   // velocities at the force evaluation, predicted from the half step with the last forces
   std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;
+  std::vector<std::uint8_t> covered_;  // per floe: another floe pressed under it
   StageTimes times_;
 };
 

@@ -78,8 +78,10 @@ INSTANTIATE_TEST_SUITE_P(Values, Restitution, ::testing::Values(0.1, 0.25, 0.5, 
 TEST(Friction, SlidingFloeStopsAfterCoulombDistance) {
   // A floe sliding face down on a fixed floe stops after d = v^2 / (2 mu g). The incremental
   // spring first loads elastically over mu m g / k_t at half the Coulomb force on average,
-  // which adds mu m g / (2 k_t) (1.3% here): that term is the model's, derived, not fitted.
-  const double v = 1.0, mu = 0.35, g = 9.81;
+  // which adds mu m g / (2 k_t): that term is the model's, derived, not fitted. The slide is
+  // kept short (7% of the radius) because a floe overhanging the edge of the one below
+  // pitches onto that edge, whose push along the tilted face is real but not Coulomb's.
+  const double v = 0.5, mu = 0.35, g = 9.81;
   Scene s = contact_scene(0.25, mu, 1.0);
   s.gravity = GravityConfig{g};
   const double k = s.contact->stiffness, kt = 0.6 * k;

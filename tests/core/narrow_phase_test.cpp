@@ -603,8 +603,10 @@ TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
       EXPECT_GE(g.distance, r2a + r2b);
       continue;
     }
-    (g.count == 4 ? manifolds : singles)++;
-    EXPECT_NEAR(weight_sum(g), 1.0, 1e-15);
+    (g.count >= 4 ? manifolds : singles)++;
+    // a single point carries the whole contact; a manifold the pressed share of the overlap
+    if (g.count == 1) EXPECT_NEAR(weight_sum(g), 1.0, 1e-15);
+    else EXPECT_LE(weight_sum(g), 1.0 + 1e-12);
     for (int i = 0; i < g.count; ++i) {
       const ContactPoint& p = g.points[i];
       ASSERT_TRUE(p.point.allFinite() && std::isfinite(p.overlap)) << trial;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/integrate.hpp"
 #include "core/state.hpp"
@@ -13,18 +14,28 @@ struct EffectContext {
   double time = 0.0;  // s, at which forces are evaluated
   double dt = 0.0;    // s
   const MassModel* mass = nullptr;
+  // velocities at the force evaluation (predicted from the half step), world frame
+  const std::vector<Vec3>* velocity = nullptr;
+  const std::vector<Vec3>* angular_velocity = nullptr;
+  // per floe: 1 when another floe is pressed under it (interior of a pile: no drag)
+  const std::vector<std::uint8_t>* covered = nullptr;
 };
+
+// how the energy ledger takes an effect's energy
+enum class LedgerTerm { potential, buoyancy, drag };
 
 class Effect {
  public:
   virtual ~Effect() = default;
   virtual std::string name() const = 0;
+  virtual LedgerTerm ledger_term() const = 0;
   // add this effect's forces and torques to floes.force / floes.torque
   virtual void apply(const EffectContext& ctx, FloeArrays& floes) = 0;
-  // potential energy for a conservative effect (J); others account by work
+  // potential energy (J), for LedgerTerm::potential
   virtual double potential_energy(const FloeArrays&, const MassModel&) const { return 0.0; }
-  // power delivered to the floes by the last apply (W), for an effect accounted by work
-  virtual double power() const { return 0.0; }
+  // power (W) of the forces and torques of the last apply at the floes' current velocities,
+  // for the terms accounted by work
+  virtual double power(const FloeArrays&) const { return 0.0; }
 };
 
 }  // namespace pancake

@@ -9,6 +9,7 @@ class Gravity final : public Effect {
  public:
   explicit Gravity(double g) : g_(g) {}
   std::string name() const override { return "gravity"; }
+  LedgerTerm ledger_term() const override { return LedgerTerm::potential; }
   void apply(const EffectContext& ctx, FloeArrays& floes) override;
   double potential_energy(const FloeArrays& floes, const MassModel& mass) const override;
   double g() const { return g_; }
