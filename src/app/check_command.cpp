@@ -5,13 +5,81 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
 #include "core/contact_law.hpp"
+#include "core/effects/buoyancy.hpp"
 #include "core/world.hpp"
 #include "scene/scene_file.hpp"
 
 namespace pancake::app {
 
 namespace {
+
+// seconds per call of f, over enough calls to take about 20 ms
+template <class F>
+double seconds_per_call(F&& f) {
+  using Clock = std::chrono::steady_clock;
+  int n = 1;
+  for (;;) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) f(i);
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (s > 0.02 || n > (1 << 24)) return s / n;
+    n *= 4;
+  }
+}
+
+// the buoyancy table against the exact evaluator over its whole domain (points between the
+// nodes), and the cost of one evaluation of each evaluator
+void print_buoyancy_report(const Scene& scene, const FloeShape& shape) {
+  const auto& res = scene.water->table_resolution;
+  const TableBuoyancy table(shape, res[0], res[1]);
+  const ExactBuoyancy exact(shape);
+  const double full = shape.volume, reach = shape.outer_radius();
+  double worst_v = 0.0, worst_m = 0.0, at_h = 0.0, at_tilt = 0.0;
+  const int n = 97;
+  for (int j = 0; j < n; ++j) {
+    const double tilt = (j + 0.5) / n * 0.5 * std::numbers::pi;
+    const double e = shape.r1 * std::sin(tilt) + shape.r2;
+    for (int i = 0; i < n; ++i) {
+      const double h = -e + (i + 0.5) / n * 2.0 * e;
+      const Submerged a = table.below_plane(h, tilt), b = exact.below_plane(h, tilt);
+      const double dv = std::abs(a.volume - b.volume) / full;
+      const double dm = std::hypot(a.volume * a.offset_t - b.volume * b.offset_t,
+                                   a.volume * a.offset_n - b.volume * b.offset_n) / (full * reach);
+      if (dv > worst_v) {
+        worst_v = dv;
+        at_h = h;
+        at_tilt = tilt;
+      }
+      worst_m = std::max(worst_m, dm);
+    }
+  }
+  std::printf("\nbuoyancy (%s; table %d x %d in centre distance and tilt)\n", to_string(scene.water->buoyancy),
+              res[0], res[1]);
+  std::printf("  table vs exact, worst     %.2e of the full floe's buoyancy (at h = %.4g m, tilt %.3g deg)\n",
+              worst_v, at_h, at_tilt * 180.0 / std::numbers::pi);
+  std::printf("                            %.2e of its moment (V R)\n", worst_m);
+  volatile double sink = 0.0;
+  const double t_table = seconds_per_call([&](int i) { sink = sink + table.below_plane(0.01 * (i % 7), 0.1).volume; });
+  const double t_exact = seconds_per_call([&](int i) { sink = sink + exact.below_plane(0.01 * (i % 7), 0.1).volume; });
+  Wave wave;
+  if (scene.waves) {
+    wave.height = scene.waves->height;
+    wave.length = scene.waves->length;
+  }
+  const Quat tilted(Eigen::AngleAxisd(0.1, Vec3::UnitY()));
+  const double t_curved = seconds_per_call([&](int i) {
+    sink = sink + buoyancy_curved_reference(shape, Vec3(1.0 * i, 0, -0.05), tilted, wave, 0.0,
+                                            scene.water->density, 9.81).force.z();
+  });
+  std::printf("  one evaluation            table %.3g us, exact %.3g us, curved-surface reference %.3g us\n",
+              1e6 * t_table, 1e6 * t_exact, 1e6 * t_curved);
+}
+
 struct CheckOptions {
   std::string scene;
   std::vector<std::string> overrides;
@@ -54,6 +122,7 @@ CommandAction add_check_command(CLI::App& cli) {
       std::printf("  contact period            %.6g s (head-on floe pair)\n", dt.contact_period);
       std::printf("  stability limit           %.6g s\n", dt.critical);
     }
+    if (scene.water) print_buoyancy_report(scene, shape);
     std::printf("\ntime step                   %.6g s (%s)\n", dt.chosen,
                 dt.automatic ? (scene.contact ? "automatic: 1/50 of the contact period" : "automatic")
                              : "run.dt");
