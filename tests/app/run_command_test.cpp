@@ -667,6 +667,18 @@ TEST(RunDeterminism, SameBytesRunAfterRunAndForAnyThreadCount) {
   EXPECT_EQ(fa.final_snapshot, fc.final_snapshot) << "final snapshot differs between --threads 1 and 2";
 }
 
+TEST(RunDeterminism, EveryEffectOnSameBytesForOneAndTwoThreads) {
+  // a random layer in the paper's wave: water, drag, contacts and the parallel narrow phase
+  TempDir dir("pancake-run-determinism-waves");
+  const std::string scene = test_scene("wave_layer.toml");
+  ASSERT_EQ(run_scene(scene, dir / "a", "-q --threads 1").exit_code, 0);
+  ASSERT_EQ(run_scene(scene, dir / "b", "-q --threads 2").exit_code, 0);
+  const RunFiles a = run_files(dir / "a"), b = run_files(dir / "b");
+  ASSERT_GT(lines_of(a.final_snapshot).size(), 200u);
+  EXPECT_EQ(a.series, b.series) << "series.csv differs between --threads 1 and --threads 2";
+  EXPECT_EQ(a.final_snapshot, b.final_snapshot) << "final snapshot differs between --threads 1 and 2";
+}
+
 TEST(RunDeterminism, SeedIsTheOnlySourceOfRandomness) {
   // a random layer: the same seed gives the same floes, another seed other floes
   TempDir dir("pancake-run-seed");
