@@ -55,6 +55,18 @@ CommandResult run_command(const std::string& command_line) {
   return r;
 }
 
+std::string test_scene(const std::string& name) { return std::string(PANCAKE_TEST_SCENES) + "/" + name; }
+
+std::string shell_quote(const std::filesystem::path& p) {
+  std::string out(1, '\'');
+  for (const char c : p.string()) {
+    if (c == '\'') out.append("'\\''");
+    else out.push_back(c);
+  }
+  out.push_back('\'');
+  return out;
+}
+
 CommandResult run_pancake(const std::string& args) {
   return run_command(std::string("'") + PANCAKE_BINARY + "' " + args + " </dev/null");
 }

@@ -35,4 +35,12 @@ CommandResult run_pancake(const std::string& args);
 // runs an arbitrary shell command line
 CommandResult run_command(const std::string& command_line);
 
+// path of a scene under tests/scenes/
+std::string test_scene(const std::string& name);
+// the path as one shell word
+std::string shell_quote(const std::filesystem::path& p);
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 }  // namespace pancake::testing

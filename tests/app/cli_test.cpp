@@ -18,23 +18,12 @@ using pancake::testing::read_file;
 using pancake::testing::run_pancake;
 using pancake::testing::TempDir;
 using pancake::testing::write_file;
+using pancake::testing::contains;
+using pancake::testing::shell_quote;
+using pancake::testing::test_scene;
 
 namespace {
 
-std::string test_scene(const std::string& name) { return std::string(PANCAKE_TEST_SCENES) + "/" + name; }
-
-// the path as one shell word
-std::string shell_quote(const fs::path& p) {
-  std::string out(1, '\'');
-  for (const char c : p.string()) {
-    if (c == '\'') out.append("'\\''");
-    else out.push_back(c);
-  }
-  out.push_back('\'');
-  return out;
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 // the 1-based line of the first line of a file containing `part` (0: none)
 int line_of(const fs::path& file, const std::string& part) {
