@@ -6,9 +6,23 @@
 #include <sstream>
 
 #include "core/broad_phase.hpp"
+#include "core/effects/buoyancy.hpp"
+#include "core/effects/waves.hpp"
 #include "core/errors.hpp"
 
 namespace pancake {
+
+double equilibrium_height(const FloeShape& shape, double water_density) {
+  // V_sub falls from the whole volume (h = -r2) to 0 (h = r2): bisect on V_sub = m / rho_w
+  const ExactBuoyancy exact(shape);
+  const double target = shape.mass / water_density;
+  double lo = -shape.r2, hi = shape.r2;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (exact.below_plane(mid, 0.0).volume > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
                                const std::vector<Vec3>& existing) {
@@ -36,13 +50,21 @@ std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
     grid[static_cast<std::size_t>(i) * ny + j].push_back(p);
   }
 
-  const double z = 0.0;  // centre at the still water line until buoyancy sets the draft
+  // floating at rest: the centre at its equilibrium height under the surface at t = 0
+  Wave wave;
+  if (scene.waves) {
+    wave.height = scene.waves->height;
+    wave.length = scene.waves->length;
+    wave.g = scene.gravity ? scene.gravity->g : 9.81;
+  }
+  const double h_eq = scene.water ? equilibrium_height(shape, scene.water->density) : 0.0;
   SeededRandom rng(scene.run.seed);
   std::vector<Vec3> out;
   out.reserve(wanted);
   const std::size_t max_attempts = 2000 * wanted + 100000;
   for (std::size_t attempt = 0; out.size() < wanted && attempt < max_attempts; ++attempt) {
-    const Vec3 p(r + rng.uniform() * (length - 2.0 * r), rng.uniform() * width, z);
+    const double x = r + rng.uniform() * (length - 2.0 * r);
+    const Vec3 p(x, rng.uniform() * width, scene.water ? wave.elevation(x, 0.0) + h_eq : 0.0);
     auto [i, j] = cell_of(p);
     bool free = true;
     for (int di = -1; di <= 1 && free; ++di) {

@@ -11,9 +11,15 @@
 namespace pancake {
 
 // centres of a random layer filling the domain to floes.concentration, avoiding the floes
-// already placed; deterministic in run.seed
+// already placed; deterministic in run.seed. With [water] the floes float at their
+// equilibrium height under the wave's surface at t = 0, else their centres are at z = 0.
+// Random sequential addition on a grid: 50% (near the 54.7% jamming limit) in the paper's
+// 600 m x 8.75 m domain takes a few hundredths of a second.
 std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
                                const std::vector<Vec3>& existing);
+
+// height of a flat floe's centre above the still water line at which it floats (m, < 0)
+double equilibrium_height(const FloeShape& shape, double water_density);
 
 // a small, fast, fully specified generator (splitmix64), so that the same seed gives the same
 // layer on every platform and standard library

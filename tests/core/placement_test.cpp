@@ -1,0 +1,68 @@
+// The random initial layer: the concentration asked for, no overlaps, seeded, and floating at
+// the height where buoyancy carries the weight.
+#include "core/placement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "core/broad_phase.hpp"
+#include "core/effects/buoyancy.hpp"
+#include "scene_builders.hpp"
+
+namespace pancake {
+namespace {
+
+Scene paper_layer(double concentration) {
+  Scene s = testing::bare_scene(1.0);
+  s.domain.length = 600.0;
+  s.domain.width = 8.75;
+  s.floes.concentration = concentration;
+  return s;
+}
+
+TEST(Placement, PaperDomainAtFiftyPercentHasTheConcentrationAndNoOverlap) {
+  const Scene s = paper_layer(0.5);
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const std::vector<Vec3> layer = random_layer(s, shape, {});
+  const double r = shape.outer_radius();
+  const double covered = layer.size() * std::numbers::pi * r * r / (600.0 * 8.75);
+  EXPECT_NEAR(covered / 0.5, 1.0, 0.005);
+
+  // no two floes closer than a diameter, across the seam too
+  BroadPhase bp(2.0 * r, 8.75);
+  std::vector<CandidatePair> pairs;
+  bp.find_pairs(layer, pairs);
+  EXPECT_TRUE(pairs.empty()) << pairs.size() << " overlapping pairs";
+  for (const Vec3& p : layer) {
+    EXPECT_GE(p.x(), r);
+    EXPECT_LE(p.x(), 600.0 - r);
+  }
+}
+
+TEST(Placement, SameSeedSameLayerOtherSeedOtherLayer) {
+  Scene s = paper_layer(0.3);
+  s.domain.length = 50.0;
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const auto a = random_layer(s, shape, {}), b = random_layer(s, shape, {});
+  s.run.seed = 2;
+  const auto c = random_layer(s, shape, {});
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+  EXPECT_NE(a[0], c[0]);
+}
+
+TEST(Placement, FloatsWhereBuoyancyCarriesTheWeight) {
+  Scene s = paper_layer(0.2);
+  s.domain.length = 30.0;
+  s.water = WaterConfig{};
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const auto layer = random_layer(s, shape, {});
+  ASSERT_FALSE(layer.empty());
+  const ExactBuoyancy exact(shape);
+  const double displaced = exact.below_plane(layer[0].z(), 0.0).volume;
+  EXPECT_NEAR(displaced * 1010.0 / shape.mass, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace pancake
