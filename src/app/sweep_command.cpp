@@ -1,30 +1,120 @@
 // pancake sweep: one run per value of a key, several at a time, each in its own subfolder.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/commands.hpp"
+#include "core/errors.hpp"
+#include "scene/scene_file.hpp"
 
 namespace pancake::app {
 
 namespace {
+
 struct SweepOptions {
   std::string scene;
   std::string vary;
   std::string out;
   int jobs = 0;
+  int threads = 1;
+  bool force = false;
 };
+
+struct Variant {
+  std::string value;
+  std::filesystem::path dir;
+};
+
+// the binary now running, to start the variants with
+std::string self_path() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("sweep: cannot find the pancake binary (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+pid_t start_run(const std::string& exe, const SweepOptions& o, const std::string& key, const Variant& v) {
+  std::vector<std::string> args = {exe, "run", o.scene, "-o", v.dir.string(), "--set", key + "=" + v.value,
+                                   "--threads", std::to_string(o.threads), "--quiet"};
+  if (o.force) args.push_back("--force");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("sweep: fork failed");
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    std::perror("sweep: exec");
+    ::_exit(127);
+  }
+  return pid;
+}
+
 }  // namespace
 
 CommandAction add_sweep_command(CLI::App& cli) {
   auto opt = std::make_shared<SweepOptions>();
-  auto* sub = cli.add_subcommand("sweep", "Run a scene once per value of a key, N runs at a time, each in DIR/KEY=VALUE");
+  auto* sub = cli.add_subcommand("sweep",
+                                 "Run a scene once per value of a key, N runs at a time (separate processes), "
+                                 "each in DIR/KEY=VALUE; e.g. the paper's Figure 3 over waves.height");
   sub->add_option("SCENE", opt->scene, "scene file (TOML)")->required();
-  sub->add_option("--vary", opt->vary, "KEY=V1,V2,... e.g. waves.height=3,3.5,4")->required();
-  sub->add_option("-o,--output", opt->out, "folder for the runs")->required();
-  sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)");
-  // the options must outlive parsing: the action owns them
-  return [opt] { return not_available_yet("sweep", "the parallel sweep"); };
+  sub->add_option("--vary", opt->vary, "KEY=V1,V2,... e.g. waves.height=3,3.5,4,4.5,5")->required();
+  sub->add_option("-o,--output", opt->out, "folder for the runs (one subfolder each)")->required();
+  sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
+  return [opt] {
+    const auto eq = opt->vary.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= opt->vary.size())
+      throw InputError("--vary: expected KEY=V1,V2,... (got '" + opt->vary + "')");
+    const std::string key = opt->vary.substr(0, eq);
+    std::vector<Variant> variants;
+    std::stringstream values(opt->vary.substr(eq + 1));
+    for (std::string v; std::getline(values, v, ',');) {
+      if (v.empty()) throw InputError("--vary: empty value in '" + opt->vary + "'");
+      variants.push_back({v, std::filesystem::path(opt->out) / (key + "=" + v)});
+    }
+    // every variant is validated before anything runs or is written
+    for (const Variant& v : variants) load_scene(opt->scene, {key + "=" + v.value});
+
+    std::filesystem::create_directories(opt->out);
+    const std::string exe = self_path();
+    const int jobs = opt->jobs > 0 ? opt->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::map<pid_t, const Variant*> running;
+    std::size_t next = 0, failed = 0;
+    auto wait_one = [&] {
+      int status = 0;
+      const pid_t pid = ::wait(&status);
+      if (pid < 0) return;
+      const Variant* v = running[pid];
+      running.erase(pid);
+      const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      std::fprintf(stderr, "sweep: %s=%s %s (exit %d) -> %s\n", key.c_str(), v->value.c_str(),
+                   rc == 0 ? "done" : "FAILED", rc, v->dir.c_str());
+      if (rc != 0) ++failed;
+    };
+    while (next < variants.size() || !running.empty()) {
+      if (next < variants.size() && static_cast<int>(running.size()) < jobs) {
+        const Variant& v = variants[next++];
+        std::fprintf(stderr, "sweep: starting %s=%s\n", key.c_str(), v.value.c_str());
+        running[start_run(exe, *opt, key, v)] = &v;
+      } else {
+        wait_one();
+      }
+    }
+    std::fprintf(stderr, "sweep: %zu of %zu runs completed in %s\n", variants.size() - failed, variants.size(),
+                 opt->out.c_str());
+    return failed == 0 ? exit_ok : exit_other;
+  };
 }
 
 }  // namespace pancake::app

@@ -168,7 +168,6 @@ const auto kNotBuiltCases = ::testing::Values(
     NotBuiltCase{"render", "render {D}/run --frames {D}/frames --video {D}/v.mp4"},
     NotBuiltCase{"plot", "plot {D}/run -o {D}/force.png"},
     NotBuiltCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
-    NotBuiltCase{"sweep", "sweep {S} --vary contact.restitution=0.2,0.5 -o {D}/sweep"},
     NotBuiltCase{"study", "study accuracy -o {D}/study"},
     NotBuiltCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"});
 std::string not_built_name(const ::testing::TestParamInfo<NotBuiltCase>& info) { return info.param.name; }
