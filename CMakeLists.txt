@@ -48,7 +48,7 @@ pancake_require_pkg(AVCODEC libavcodec libavcodec-dev)
 pancake_require_pkg(AVFORMAT libavformat libavformat-dev)
 pancake_require_pkg(AVUTIL libavutil libavutil-dev)
 pancake_require_pkg(SWSCALE libswscale libswscale-dev)
-pancake_require_pkg(PLPLOT plplot-c++ libplplot-dev)
+pancake_require_pkg(PLPLOT plplot libplplot-dev)
 find_package(Threads REQUIRED)
 find_package(OpenMP QUIET COMPONENTS CXX)
 

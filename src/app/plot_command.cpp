@@ -1,9 +1,11 @@
 // pancake plot: force on the barrier against time for one or more runs (the paper's Figure 3).
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
+#include "plot/force_plot.hpp"
 
 namespace pancake::app {
 
@@ -12,17 +14,29 @@ struct PlotOptions {
   std::vector<std::string> runs;
   std::string output;
   double smooth = 0.0;
+  std::string title = "Force on the barrier";
 };
 }  // namespace
 
 CommandAction add_plot_command(CLI::App& cli) {
   auto opt = std::make_shared<PlotOptions>();
-  auto* sub = cli.add_subcommand("plot", "Plot the force on the barrier (N) against time (s) for one or more runs");
-  sub->add_option("OUT", opt->runs, "run folders written by 'pancake run'")->required();
+  auto* sub = cli.add_subcommand("plot", "Plot the force on the barrier (kN) against time (s) for one or more runs in one figure");
+  sub->add_option("OUT", opt->runs, "run folders written by 'pancake run' (or by 'pancake sweep')")->required();
   sub->add_option("-o,--output", opt->output, "figure file: .pdf, .svg (vector) or .png")->required();
-  sub->add_option("--smooth", opt->smooth, "smooth over this many seconds (e.g. one wave period, 8 s)");
-  // the options must outlive parsing: the action owns them
-  return [opt] { return not_available_yet("plot", "the PLplot figures"); };
+  sub->add_option("--smooth", opt->smooth, "moving average over this many seconds (e.g. one wave period, 8 s)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--title", opt->title, "title above the plot");
+  return [opt] {
+    std::vector<ForceSeries> series;
+    for (const auto& dir : opt->runs) {
+      ForceSeries s = read_force_series(dir);
+      s.force = smooth(s.t, s.force, opt->smooth);
+      series.push_back(std::move(s));
+    }
+    plot_barrier_force(series, opt->output, opt->title);
+    std::printf("wrote %s (%zu runs)\n", opt->output.c_str(), series.size());
+    return exit_ok;
+  };
 }
 
 }  // namespace pancake::app

@@ -166,7 +166,6 @@ TEST_P(NotBuiltYet, ExitsOneSaysSoAndWritesNothing) {
 
 const auto kNotBuiltCases = ::testing::Values(
     NotBuiltCase{"render", "render {D}/run --frames {D}/frames --video {D}/v.mp4"},
-    NotBuiltCase{"plot", "plot {D}/run -o {D}/force.png"},
     NotBuiltCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
     NotBuiltCase{"study", "study accuracy -o {D}/study"},
     NotBuiltCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"});

@@ -1,0 +1,67 @@
+// The Figure 3 plot: series read from run folders, smoothing, and vector/raster files that the
+// usual tools open (PDF, SVG, PNG signatures).
+#include "plot/force_plot.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/errors.hpp"
+#include "test_support.hpp"
+
+namespace pancake {
+namespace {
+
+using testing::read_file;
+using testing::TempDir;
+using testing::write_file;
+
+std::filesystem::path fake_run(const TempDir& dir, const std::string& name) {
+  std::string csv = "t,floes,barrier_force,kinetic\n";
+  for (int i = 0; i <= 100; ++i) csv += std::to_string(0.1 * i) + ",10," + std::to_string(50.0 * i) + ",0\n";
+  write_file(dir / name / "series.csv", csv);
+  return dir / name;
+}
+
+TEST(ForcePlot, ReadsTheForceColumnAndLabelsASweepByWaveHeight) {
+  TempDir dir("pancake-plot-read");
+  const ForceSeries s = read_force_series(fake_run(dir, "waves.height=3.5"));
+  ASSERT_EQ(s.t.size(), 101u);
+  EXPECT_DOUBLE_EQ(s.force[100], 5000.0);
+  EXPECT_EQ(s.label, "H = 3.5 m");
+}
+
+TEST(ForcePlot, SmoothingKeepsAConstantAndALineInTheInterior) {
+  std::vector<double> t, c, line;
+  for (int i = 0; i < 200; ++i) {
+    t.push_back(0.1 * i);
+    c.push_back(7.0);
+    line.push_back(3.0 * i);
+  }
+  const auto sc = smooth(t, c, 2.0), sl = smooth(t, line, 2.0);
+  for (double v : sc) EXPECT_NEAR(v, 7.0, 1e-12);
+  // a centred window averages a line to itself away from the ends
+  for (int i = 20; i < 180; ++i) EXPECT_NEAR(sl[i], line[i], 1e-9);
+  EXPECT_EQ(smooth(t, line, 0.0), line);
+}
+
+TEST(ForcePlot, WritesPdfSvgAndPng) {
+  TempDir dir("pancake-plot-write");
+  const std::vector<ForceSeries> runs = {read_force_series(fake_run(dir, "waves.height=3")),
+                                         read_force_series(fake_run(dir, "waves.height=4"))};
+  plot_barrier_force(runs, dir / "f.pdf", "test");
+  plot_barrier_force(runs, dir / "f.svg", "test");
+  plot_barrier_force(runs, dir / "f.png", "test");
+  EXPECT_EQ(read_file(dir / "f.pdf").substr(0, 5), "%PDF-");
+  EXPECT_NE(read_file(dir / "f.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(read_file(dir / "f.png").substr(1, 3), "PNG");
+  EXPECT_FALSE(std::filesystem::exists(dir / ".f.png.tmp"));
+}
+
+TEST(ForcePlot, BadInputNamesTheProblem) {
+  TempDir dir("pancake-plot-bad");
+  EXPECT_THROW(read_force_series(dir / "nothing"), InputError);
+  const std::vector<ForceSeries> runs = {read_force_series(fake_run(dir, "r"))};
+  EXPECT_THROW(plot_barrier_force(runs, dir / "f.jpg", "test"), InputError);
+}
+
+}  // namespace
+}  // namespace pancake
