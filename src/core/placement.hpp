@@ -34,6 +34,8 @@ class SeededRandom {
   }
   // uniform in [0, 1)
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  std::uint64_t state() const { return state_; }
+  void set_state(std::uint64_t s) { state_ = s; }
 
  private:
   std::uint64_t state_;
