@@ -15,6 +15,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// s between top-ups of the inflow zone
+constexpr double inflow_check_interval = 0.25;
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -112,6 +115,10 @@ World::World(const Scene& scene)
   if (scene.gravity) effects_.push_back(std::make_unique<Gravity>(scene.gravity->g));
   if (scene.water) effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave, g));
   if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave));
+  if (scene.inflow) {
+    const double h_eq = scene.water ? equilibrium_height(shape_, scene.water->density) : 0.0;
+    inflow_ = std::make_unique<Inflow>(*scene.inflow, scene.domain.width, shape_, wave, h_eq, scene.run.seed);
+  }
   for (const auto& e : effects_) times_.effects.emplace_back(e->name(), 0.0);
 
   compute_forces();
@@ -159,6 +166,15 @@ void World::apply_boundaries() {
   const double w = scene_.domain.width;
   for (auto& p : floes_.position)
     if (p.y() < 0.0 || p.y() >= w) p.y() = wrap_periodic(p.y(), w);
+  // outflow and inflow at x = 0, a few times a second: floes drift far less than a diameter
+  // in between
+  if (inflow_ && time_ + dt_.chosen >= next_inflow_) {
+    const double g = scene_.gravity ? scene_.gravity->g : 0.0;
+    const Inflow::Exchange ex = inflow_->apply(floes_, next_id_, time_ + dt_.chosen, mass_, g);
+    ledger_.work_boundary += ex.energy;
+    ledger_.flowed += std::abs(ex.energy);
+    next_inflow_ += inflow_check_interval;
+  }
   times_.boundaries += seconds_since(t0);
 }
 
@@ -264,7 +280,14 @@ void World::update_ledger() {
 }
 
 World::Snapshot World::save() const {
-  return {time_,    steps_,  next_id_, floes_, ledger_, contacts_ ? contacts_->history() : std::vector<ContactRecord>{}};
+  return {time_,
+          steps_,
+          next_id_,
+          floes_,
+          ledger_,
+          contacts_ ? contacts_->history() : std::vector<ContactRecord>{},
+          inflow_ ? inflow_->rng_state() : 0,
+          next_inflow_};
 }
 
 void World::restore(const Snapshot& s) {
@@ -277,6 +300,10 @@ void World::restore(const Snapshot& s) {
   // forces and torques of the saved step travel with the floes: nothing is recomputed, so a
   // resumed run continues bit for bit
   if (contacts_) contacts_->set_history(s.contact_history);
+  if (inflow_) {
+    inflow_->set_rng_state(s.inflow_rng);
+    next_inflow_ = s.next_inflow;
+  }
 }
 
 }  // namespace pancake

@@ -13,6 +13,7 @@
 
 #include "core/contacts.hpp"
 #include "core/effects/effect.hpp"
+#include "core/effects/inflow.hpp"
 #include "core/floe_shape.hpp"
 #include "core/integrate.hpp"
 #include "core/ledger.hpp"
@@ -74,6 +75,8 @@ class World {
     FloeArrays floes;
     EnergyLedger ledger;
     std::vector<ContactRecord> contact_history;
+    std::uint64_t inflow_rng = 0;  // the inflow's random stream, when the scene has [inflow]
+    double next_inflow = 0.0;      // s, the inflow's next top-up
   };
   Snapshot save() const;
   void restore(const Snapshot& s);
@@ -100,6 +103,8 @@ class World {
   FloeArrays floes_;
   std::uint32_t next_id_ = 0;
   std::unique_ptr<ContactStage> contacts_;
+  std::unique_ptr<Inflow> inflow_;
+  double next_inflow_ = 0.0;  // s, when the inflow zone is next topped up
   std::vector<std::unique_ptr<Effect>> effects_;
   EnergyLedger ledger_;
   double time_ = 0.0;
