@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev libpng-dev
-  libosmesa6-dev libegl-dev libgl-dev libgl1-mesa-dri
+  libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgl1-mesa-dri
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev

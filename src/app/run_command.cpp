@@ -41,8 +41,6 @@ CommandAction add_run_command(CLI::App& cli) {
     ro.mode = opt->resume ? FolderMode::resume : opt->force ? FolderMode::force : FolderMode::fresh;
     ro.threads = opt->threads;
     ro.quiet = opt->quiet;
-    if (ro.mode == FolderMode::resume)
-      throw InputError("--resume: checkpoints are not available yet in this version of pancake");
     return run_scene(scene, ro);
   };
 }

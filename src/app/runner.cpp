@@ -3,6 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <thread>
 
 #ifdef _OPENMP
@@ -13,6 +17,8 @@
 #include "app/progress.hpp"
 #include "core/errors.hpp"
 #include "core/world.hpp"
+#include "io/checkpoint.hpp"
+#include "io/profile.hpp"
 #include "io/run_info.hpp"
 #include "io/series.hpp"
 #include "io/snapshots.hpp"
@@ -54,36 +60,123 @@ void print_time_breakdown(const World& world, double wall) {
   row("output, other", std::max(0.0, wall - accounted));
 }
 
+// wall_seconds of the run.json a killed run left (0 when it cannot be read): the wall time
+// spent up to its last checkpoint, near enough
+double previous_wall_seconds(const std::filesystem::path& run_dir) {
+  std::ifstream in(run_dir / "run.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"wall_seconds\":";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return 0.0;
+  const double w = std::strtod(text.c_str() + at + key.size(), nullptr);
+  return std::isfinite(w) && w > 0.0 ? w : 0.0;
+}
+
 }  // namespace
 
 int run_scene(const Scene& scene, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   // everything that can be refused is checked before the folder is touched
   World world(scene);
-  prepare_run_folder(options.out, options.mode);
+  const bool resuming = options.mode == FolderMode::resume;
+  std::optional<CheckpointState> checkpoint;
+  if (resuming) {
+    prepare_run_folder(options.out, options.mode);  // refuses a folder without a checkpoint
+    checkpoint = read_checkpoint(options.out);
+    if (checkpoint->scene_sha256 != scene.sha256)
+      throw InputError("--resume: the scene " + scene.path + " is not the one " + options.out.string() +
+                       " was run with (its sha256 differs from the checkpoint's); nothing was touched");
+    if (checkpoint->dt != world.dt())
+      throw InputError("--resume: the scene " + scene.path + " now runs with dt = " + std::to_string(world.dt()) +
+                       " s, the checkpoint with " + std::to_string(checkpoint->dt) +
+                       " s (a different --set?); nothing was touched");
+    world.restore(checkpoint->world);
+  } else {
+    prepare_run_folder(options.out, options.mode);
+  }
 
   RunInfo info;
   info.threads = effective_threads(scene, options.threads);
 #ifdef _OPENMP
   omp_set_num_threads(info.threads);
 #endif
-  write_run_json(options.out, world, info);
 
   SeriesRecorder series;
   SnapshotWriter snapshots(options.out);
+  ProfileRecorder profile(world.shape().volume, scene.domain.length, scene.domain.width);
   const std::filesystem::path series_file = options.out / "series.csv";
+  const std::filesystem::path profile_file = options.out / "profile.csv";
   const double dt = world.dt();
   const OutputConfig& out = scene.output;
 
-  series.add_row(world);
-  snapshots.write(world.steps(), world.time(), world.floes());
-  std::uint64_t last_snapshot_step = world.steps();
   double next_row = out.series_interval;
   double next_snapshot = out.snapshot_interval > 0 ? out.snapshot_interval : INFINITY;
+  double next_checkpoint = out.checkpoint_interval > 0 ? out.checkpoint_interval : INFINITY;
+  std::uint64_t last_snapshot_step = 0;
+  double wall_before = 0.0;  // s of wall time spent before the checkpoint resumed from
+
+  auto write_snapshot = [&] {
+    snapshots.write(world.steps(), world.time(), world.floes());
+    profile.add(world.time(), world.floes());
+    profile.write(profile_file);
+    last_snapshot_step = world.steps();
+  };
+  const auto start = Clock::now();
+  auto save_checkpoint = [&] {
+    CheckpointState s;
+    s.scene_sha256 = scene.sha256;
+    s.dt = dt;
+    s.world = world.save();
+    s.series_text = series.text();
+    s.series_force_time = series.force_time;
+    s.series_interval_time = series.interval_time;
+    s.series_peak_force = series.peak_force;
+    s.snapshot_index = snapshots.index_text();
+    s.snapshot_count = snapshots.count();
+    s.pvd_entries = snapshots.pvd_entries();
+    s.last_snapshot_step = last_snapshot_step;
+    s.profile_text = profile.text();
+    s.next_row = next_row;
+    s.next_snapshot = next_snapshot;
+    s.next_checkpoint = next_checkpoint;
+    s.floe_steps = info.floe_steps;
+    // the series file and run.json (with the wall time so far, which a resumed run adds to)
+    // first, so that what the folder shows is never behind its checkpoint
+    series.write(series_file);
+    info.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+    write_run_json(options.out, world, info);
+    write_checkpoint(options.out, s);
+  };
+
+  if (checkpoint) {
+    const CheckpointState& c = *checkpoint;
+    series.set_text(c.series_text);
+    series.force_time = c.series_force_time;
+    series.interval_time = c.series_interval_time;
+    series.peak_force = c.series_peak_force;
+    snapshots.restore(c.snapshot_index, c.snapshot_count, c.pvd_entries);
+    profile.set_text(c.profile_text);
+    last_snapshot_step = c.last_snapshot_step;
+    next_row = c.next_row;
+    next_snapshot = c.next_snapshot;
+    next_checkpoint = c.next_checkpoint;
+    info.floe_steps = c.floe_steps;
+    wall_before = previous_wall_seconds(options.out);
+    info.wall_seconds = wall_before;
+    checkpoint.reset();
+    if (!options.quiet)
+      std::printf("resuming %s at t = %g s (step %llu)\n", options.out.c_str(), world.time(),
+                  static_cast<unsigned long long>(world.steps()));
+    write_run_json(options.out, world, info);
+  } else {
+    write_run_json(options.out, world, info);
+    series.add_row(world);
+    write_snapshot();
+  }
+  const std::uint64_t floe_steps_before = info.floe_steps;
   auto last_flush = Clock::now();
 
   Progress progress(scene.run.duration, options.quiet);
-  const auto start = Clock::now();
   int status = exit_ok;
   std::string failure;
   // half a step of slack so that round-off never adds or drops the last step
@@ -102,9 +195,13 @@ int run_scene(const Scene& scene, const RunOptions& options) {
       }
     }
     if (world.time() >= next_snapshot - 0.5 * dt) {
-      snapshots.write(world.steps(), world.time(), world.floes());
-      last_snapshot_step = world.steps();
+      write_snapshot();
       next_snapshot += out.snapshot_interval;
+    }
+    // last in the step: a resumed run starts with the next step, with everything above done
+    if (world.time() >= next_checkpoint - 0.5 * dt) {
+      next_checkpoint += out.checkpoint_interval;
+      save_checkpoint();
     }
     if (std::chrono::duration<double>(Clock::now() - last_flush).count() > 5.0) {
       series.write(series_file);
@@ -117,9 +214,11 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   // the final state is always written
   if (series.interval_time > 0.0) series.add_row(world);
   series.write(series_file);
-  if (last_snapshot_step != world.steps()) snapshots.write(world.steps(), world.time(), world.floes());
+  if (last_snapshot_step != world.steps()) write_snapshot();
+  // and checkpointed, so that resuming a finished run rewrites the same files
+  if (status == exit_ok && out.checkpoint_interval > 0) save_checkpoint();
 
-  info.wall_seconds = wall;
+  info.wall_seconds = wall_before + wall;
   info.status = status == exit_ok ? "completed" : "failed: " + failure;
   write_run_json(options.out, world, info);
   progress.finish(world.time());
@@ -131,7 +230,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   if (!options.quiet) {
     print_time_breakdown(world, wall);
     std::printf("%.3g floe-steps/s; energy balance error %.2e; output in %s\n",
-                wall > 0 ? static_cast<double>(info.floe_steps) / wall : 0.0,
+                wall > 0 ? static_cast<double>(info.floe_steps - floe_steps_before) / wall : 0.0,
                 world.ledger().relative_error(), options.out.c_str());
   }
   return exit_ok;

@@ -1,5 +1,7 @@
 #include "io/run_info.hpp"
 
+#include <filesystem>
+
 #include "io/atomic_file.hpp"
 #include "io/json.hpp"
 
@@ -11,7 +13,10 @@ std::string run_json(const World& world, const RunInfo& info) {
   JsonWriter j;
   j.begin_object();
   j.field("version", PANCAKE_VERSION);
-  j.begin_object("scene").field("path", s.path).field("sha256", s.sha256).end_object();
+  // absolute, so that `pancake render` finds the scene from any folder
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(s.path, ec);
+  j.begin_object("scene").field("path", ec ? s.path : abs.lexically_normal().string()).field("sha256", s.sha256).end_object();
   j.field("seed", static_cast<unsigned long long>(s.run.seed));
   j.field("dt", world.dt());
   j.field("dt_automatic", world.time_step().automatic ? "yes" : "no");

@@ -4,10 +4,12 @@
 
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/vtk.hpp"
 
 namespace pancake {
 
-SnapshotWriter::SnapshotWriter(std::filesystem::path run_dir) : dir_(std::move(run_dir) / "snapshots") {
+SnapshotWriter::SnapshotWriter(std::filesystem::path run_dir)
+    : run_dir_(std::move(run_dir)), dir_(run_dir_ / "snapshots") {
   std::filesystem::create_directories(dir_);
 }
 
@@ -31,13 +33,18 @@ std::string snapshot_csv(const FloeArrays& floes) {
 }
 
 void SnapshotWriter::write(std::uint64_t step, double t, const FloeArrays& floes) {
-  char name[32];
-  std::snprintf(name, sizeof name, "snap_%06zu.csv", count_);
-  write_file_atomic(dir_ / name, snapshot_csv(floes));
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "snap_%06zu", count_);
+  const std::string csv_name = std::string(stem) + ".csv";
+  const std::string vtp_name = std::string(stem) + ".vtp";
+  write_file_atomic(dir_ / csv_name, snapshot_csv(floes));
+  write_file_atomic(dir_ / vtp_name, snapshot_vtp(floes));
   index_ += std::to_string(step) + ",";
   append_number(index_, t);
-  index_ += std::string(",") + name + "\n";
+  index_ += "," + csv_name + "\n";
   write_file_atomic(dir_ / "index.csv", index_);
+  pvd_ += pvd_entry(t, "snapshots/" + vtp_name);
+  write_file_atomic(run_dir_ / "floes.pvd", pvd_text(pvd_));
   ++count_;
 }
 

@@ -165,7 +165,6 @@ TEST_P(NotBuiltYet, ExitsOneSaysSoAndWritesNothing) {
 }
 
 const auto kNotBuiltCases = ::testing::Values(
-    NotBuiltCase{"render", "render {D}/run --frames {D}/frames --video {D}/v.mp4"},
     NotBuiltCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
     NotBuiltCase{"study", "study accuracy -o {D}/study"},
     NotBuiltCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"});
@@ -173,12 +172,26 @@ std::string not_built_name(const ::testing::TestParamInfo<NotBuiltCase>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYet, kNotBuiltCases, not_built_name);
 
+// why valgrind cannot check the binary here ("" when it can): not installed, or unable to
+// run it at all (libavcodec pulls in libhwy, whose start-up uses instructions some valgrind
+// builds do not know, SIGILL before main)
+std::string valgrind_unusable() {
+  static const std::string why = [] {
+    if (pancake::testing::run_command("command -v valgrind >/dev/null").exit_code != 0)
+      return std::string("valgrind is not installed");
+    const auto r = pancake::testing::run_command("valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) +
+                                                 "' --version </dev/null");
+    if (r.exit_code != 0) return "valgrind cannot run pancake here (exit " + std::to_string(r.exit_code) + ")";
+    return std::string();
+  }();
+  return why;
+}
+
 // the same under valgrind, which sees a use after free whether or not it happens to crash
 class NotBuiltYetMemcheck : public ::testing::TestWithParam<NotBuiltCase> {};
 
 TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
-  if (pancake::testing::run_command("command -v valgrind >/dev/null").exit_code != 0)
-    GTEST_SKIP() << "valgrind is not installed";
+  if (const std::string why = valgrind_unusable(); !why.empty()) GTEST_SKIP() << why;
   TempDir dir("pancake-cli-memcheck");
   not_built_fixture(dir);
   const std::string args = not_built_args(GetParam(), dir.path());
@@ -198,8 +211,7 @@ TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
 INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYetMemcheck, kNotBuiltCases, not_built_name);
 
 TEST(CheckMemcheck, ValidSceneWithOverridesHasNoMemoryErrors) {
-  if (pancake::testing::run_command("command -v valgrind >/dev/null").exit_code != 0)
-    GTEST_SKIP() << "valgrind is not installed";
+  if (const std::string why = valgrind_unusable(); !why.empty()) GTEST_SKIP() << why;
   const CommandResult r = pancake::testing::run_command(
       "valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) + "' check " +
       shell_quote(test_scene("two_floes.toml")) + " --set contact.friction=0.5 --set gravity.g=9.81 </dev/null");

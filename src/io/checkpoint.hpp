@@ -1,0 +1,54 @@
+// checkpoint/state.bin: everything a run needs to continue bit for bit, written atomically.
+//
+// Layout: the magic "PANCKPT\n" (8 bytes), the format version (u32), the payload's length
+// (u64), the payload, then the SHA-256 of the payload (32 bytes). Numbers are little-endian
+// host bytes (doubles as their IEEE bits), so a checkpoint is read back on the kind of machine
+// that wrote it. A file that is truncated, altered or of another version is refused with an
+// InputError that says which.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/world.hpp"
+
+namespace pancake {
+
+inline constexpr std::uint32_t checkpoint_version = 1;
+
+struct CheckpointState {
+  // the scene it belongs to: a resumed run refuses another scene
+  std::string scene_sha256;
+  double dt = 0.0;
+
+  World::Snapshot world{};
+
+  // series.csv so far and the current interval's sums
+  std::string series_text;
+  double series_force_time = 0.0, series_interval_time = 0.0, series_peak_force = 0.0;
+  // snapshots/index.csv and floes.pvd so far
+  std::string snapshot_index;
+  std::uint64_t snapshot_count = 0;
+  std::string pvd_entries;
+  std::uint64_t last_snapshot_step = 0;
+  // profile.csv so far
+  std::string profile_text;
+  // when the next row, snapshot and checkpoint are due (s; +inf: never)
+  double next_row = 0.0, next_snapshot = 0.0, next_checkpoint = 0.0;
+  // run.json's floe-step count (wall time is not here: a checkpoint is a function of the run
+  // alone, the same bytes for the same scene; run.json carries the wall time so far)
+  std::uint64_t floe_steps = 0;
+};
+
+std::string encode_checkpoint(const CheckpointState& state);
+// source names the file in messages; throws InputError for anything but a valid checkpoint
+CheckpointState decode_checkpoint(std::string_view bytes, const std::string& source);
+
+// run_dir/checkpoint/state.bin
+std::filesystem::path checkpoint_file(const std::filesystem::path& run_dir);
+void write_checkpoint(const std::filesystem::path& run_dir, const CheckpointState& state);
+CheckpointState read_checkpoint(const std::filesystem::path& run_dir);
+
+}  // namespace pancake

@@ -1,0 +1,260 @@
+// checkpoint/state.bin: every field round-trips bit for bit; truncated, altered, foreign and
+// other-version files are refused; a world restored from a checkpoint steps exactly as the
+// one it was saved from.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "core/errors.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/scene_file.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace pancake;
+using pancake::testing::contains;
+using pancake::testing::read_file;
+using pancake::testing::TempDir;
+using pancake::testing::test_scene;
+using pancake::testing::write_file;
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+void expect_same(const Vec3& a, const Vec3& b) {
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(bits(a[c]), bits(b[c]));
+}
+void expect_same(const Quat& a, const Quat& b) {
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(bits(a.coeffs()[c]), bits(b.coeffs()[c]));
+}
+
+void expect_same(const FloeArrays& a, const FloeArrays& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.id[i], b.id[i]);
+    expect_same(a.position[i], b.position[i]);
+    expect_same(a.orientation[i], b.orientation[i]);
+    expect_same(a.velocity[i], b.velocity[i]);
+    expect_same(a.angular_velocity[i], b.angular_velocity[i]);
+    expect_same(a.force[i], b.force[i]);
+    expect_same(a.torque[i], b.torque[i]);
+    EXPECT_EQ(a.fixed[i], b.fixed[i]);
+  }
+}
+
+// a state with a distinct, awkward value in every field
+CheckpointState sample_state() {
+  CheckpointState s;
+  s.scene_sha256 = std::string(64, 'a');
+  s.dt = 1.0 / 3000.0;
+  s.world.time = 0.1 + 0.2;
+  s.world.steps = 123456789012ull;
+  s.world.next_id = 4000000000u;
+  const Quat q = Quat(0.9, 0.1, -0.3, 0.2).normalized();
+  s.world.floes.push_back(3, Vec3(1.0 / 3, -2.5, 1e-300), q, Vec3(-0.0, 5e-324, 7.0),
+                          Vec3(0.25, -0.5, 0.125), false);
+  s.world.floes.push_back(9, Vec3(599.999, 8.74, -0.08), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), true);
+  s.world.floes.force[0] = Vec3(1e5, -2e-5, 3.14159);
+  s.world.floes.torque[0] = Vec3(-7.0, 0.0625, 1e10);
+  s.world.floes.force[1] = Vec3(0.5, 0.25, -0.125);
+  s.world.floes.torque[1] = Vec3(11, 12, 13);
+  EnergyLedger& l = s.world.ledger;
+  l.kinetic = 1.5;
+  l.potential = -2.25;
+  l.elastic = 3.125;
+  l.work_buoyancy = 4.1;
+  l.work_drag = -5.2;
+  l.work_boundary = 6.3;
+  l.dissipated_normal = 7.4;
+  l.dissipated_friction = 8.5;
+  l.flowed = 9.6;
+  l.initial_total = -10.7;
+  ContactRecord a;
+  a.id_a = 3;
+  a.id_b = 9;
+  a.count = 4;
+  a.touching = 0b1011;
+  for (int p = 0; p < max_contact_points; ++p) a.tangential[p] = Vec3(p + 0.1, -p - 0.2, p * 1e-9);
+  ContactRecord b;
+  b.id_a = 9;
+  b.id_b = barrier_id;
+  b.count = 1;
+  b.touching = 1;
+  s.world.contact_history = {a, b};
+  s.world.inflow_rng = 0x9E3779B97F4A7C15ull;
+  s.world.next_inflow = 1.75;
+  s.series_text = "t,floes\n0,2\n0.1,2\n";
+  s.series_force_time = 12.5;
+  s.series_interval_time = 0.05;
+  s.series_peak_force = 300.25;
+  s.snapshot_index = "step,t,file\n0,0,snap_000000.csv\n";
+  s.snapshot_count = 1;
+  s.pvd_entries = "    <DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"snapshots/snap_000000.vtp\"/>\n";
+  s.last_snapshot_step = 77;
+  s.profile_text = std::string("t,x,thickness\n0,0.5,0.1\n") + std::string(3, '\0') + "binary-safe";
+  s.next_row = 0.35;
+  s.next_snapshot = std::numeric_limits<double>::infinity();
+  s.next_checkpoint = 60.0;
+  s.floe_steps = 987654321;
+  return s;
+}
+
+TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
+  const CheckpointState s = sample_state();
+  const CheckpointState r = decode_checkpoint(encode_checkpoint(s), "test");
+  EXPECT_EQ(r.scene_sha256, s.scene_sha256);
+  EXPECT_EQ(bits(r.dt), bits(s.dt));
+  EXPECT_EQ(bits(r.world.time), bits(s.world.time));
+  EXPECT_EQ(r.world.steps, s.world.steps);
+  EXPECT_EQ(r.world.next_id, s.world.next_id);
+  expect_same(r.world.floes, s.world.floes);
+  const EnergyLedger &a = r.world.ledger, &b = s.world.ledger;
+  EXPECT_EQ(bits(a.kinetic), bits(b.kinetic));
+  EXPECT_EQ(bits(a.potential), bits(b.potential));
+  EXPECT_EQ(bits(a.elastic), bits(b.elastic));
+  EXPECT_EQ(bits(a.work_buoyancy), bits(b.work_buoyancy));
+  EXPECT_EQ(bits(a.work_drag), bits(b.work_drag));
+  EXPECT_EQ(bits(a.work_boundary), bits(b.work_boundary));
+  EXPECT_EQ(bits(a.dissipated_normal), bits(b.dissipated_normal));
+  EXPECT_EQ(bits(a.dissipated_friction), bits(b.dissipated_friction));
+  EXPECT_EQ(bits(a.flowed), bits(b.flowed));
+  EXPECT_EQ(bits(a.initial_total), bits(b.initial_total));
+  ASSERT_EQ(r.world.contact_history.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const ContactRecord &x = r.world.contact_history[k], &y = s.world.contact_history[k];
+    EXPECT_EQ(x.id_a, y.id_a);
+    EXPECT_EQ(x.id_b, y.id_b);
+    EXPECT_EQ(x.count, y.count);
+    EXPECT_EQ(x.touching, y.touching);
+    for (int p = 0; p < max_contact_points; ++p) expect_same(x.tangential[p], y.tangential[p]);
+  }
+  EXPECT_EQ(r.world.inflow_rng, s.world.inflow_rng);
+  EXPECT_EQ(bits(r.world.next_inflow), bits(s.world.next_inflow));
+  EXPECT_EQ(r.series_text, s.series_text);
+  EXPECT_EQ(bits(r.series_force_time), bits(s.series_force_time));
+  EXPECT_EQ(bits(r.series_interval_time), bits(s.series_interval_time));
+  EXPECT_EQ(bits(r.series_peak_force), bits(s.series_peak_force));
+  EXPECT_EQ(r.snapshot_index, s.snapshot_index);
+  EXPECT_EQ(r.snapshot_count, s.snapshot_count);
+  EXPECT_EQ(r.pvd_entries, s.pvd_entries);
+  EXPECT_EQ(r.last_snapshot_step, s.last_snapshot_step);
+  EXPECT_EQ(r.profile_text, s.profile_text);
+  EXPECT_EQ(bits(r.next_row), bits(s.next_row));
+  EXPECT_EQ(bits(r.next_snapshot), bits(s.next_snapshot));
+  EXPECT_EQ(bits(r.next_checkpoint), bits(s.next_checkpoint));
+  EXPECT_EQ(r.floe_steps, s.floe_steps);
+  // and encoding is a function of the state
+  EXPECT_EQ(encode_checkpoint(r), encode_checkpoint(s));
+}
+
+TEST(Checkpoint, WrittenAtomicallyUnderCheckpointAndReadBack) {
+  TempDir dir;
+  const CheckpointState s = sample_state();
+  write_checkpoint(dir.path(), s);
+  EXPECT_EQ(checkpoint_file(dir.path()), dir.path() / "checkpoint" / "state.bin");
+  EXPECT_EQ(read_file(dir / "checkpoint/state.bin"), encode_checkpoint(s));
+  EXPECT_EQ(encode_checkpoint(read_checkpoint(dir.path())), encode_checkpoint(s));
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "checkpoint")) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1u);  // no temporary left
+}
+
+std::string refusal(const std::string& bytes) {
+  try {
+    decode_checkpoint(bytes, "some/state.bin");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Checkpoint, TruncatedFileIsRefusedAtEveryLength) {
+  const std::string bytes = encode_checkpoint(sample_state());
+  for (std::size_t n = 0; n < bytes.size(); n += (n < 64 ? 1 : 37)) {
+    const std::string why = refusal(bytes.substr(0, n));
+    EXPECT_TRUE(contains(why, "some/state.bin: not a valid checkpoint")) << n << ": " << why;
+  }
+  EXPECT_TRUE(contains(refusal(bytes.substr(0, bytes.size() - 1)), "truncated"));
+  EXPECT_TRUE(contains(refusal(bytes.substr(0, bytes.size() / 2)), "truncated"));
+}
+
+TEST(Checkpoint, AnyFlippedByteIsRefused) {
+  const std::string bytes = encode_checkpoint(sample_state());
+  for (std::size_t i = 0; i < bytes.size(); i += 13) {
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x20);
+    EXPECT_FALSE(refusal(bad).empty()) << "byte " << i;
+  }
+  std::string bad = bytes;
+  bad[bytes.size() / 2] = static_cast<char>(bad[bytes.size() / 2] ^ 1);
+  EXPECT_TRUE(contains(refusal(bad), "checksum"));
+}
+
+TEST(Checkpoint, ForeignFilesAndOtherVersionsAreRefused) {
+  EXPECT_TRUE(contains(refusal("hello, world, this is not a checkpoint at all"), "header"));
+  EXPECT_TRUE(contains(refusal(""), "header"));
+  std::string other = encode_checkpoint(sample_state());
+  other[8] = static_cast<char>(checkpoint_version + 1);  // the version follows the magic
+  EXPECT_TRUE(contains(refusal(other), "version"));
+  std::string longer = encode_checkpoint(sample_state()) + "x";
+  EXPECT_FALSE(refusal(longer).empty());
+}
+
+TEST(Checkpoint, ReadingAMissingOrCorruptFileIsAnInputError) {
+  TempDir dir;
+  EXPECT_THROW(read_checkpoint(dir.path()), InputError);
+  write_file(dir / "checkpoint/state.bin", "PANCKPT\ngarbage");
+  try {
+    read_checkpoint(dir.path());
+    FAIL() << "accepted a corrupt checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "state.bin")) << e.what();
+  }
+}
+
+// a world saved mid-run, written, read back and restored into a fresh world steps exactly as
+// the original: nothing the trajectory depends on is missing from the checkpoint
+void expect_restored_world_continues(const std::string& scene_name, int steps_before, int steps_after) {
+  const Scene scene = load_scene(test_scene(scene_name), {});
+  World original(scene);
+  for (int i = 0; i < steps_before; ++i) original.step();
+  CheckpointState s;
+  s.world = original.save();
+  const CheckpointState r = decode_checkpoint(encode_checkpoint(s), scene_name);
+  World resumed(scene);
+  resumed.restore(r.world);
+  for (int i = 0; i < steps_after; ++i) {
+    original.step();
+    resumed.step();
+  }
+  EXPECT_EQ(bits(resumed.time()), bits(original.time()));
+  EXPECT_EQ(resumed.steps(), original.steps());
+  expect_same(resumed.floes(), original.floes());
+  const World::Snapshot a = resumed.save(), b = original.save();
+  CheckpointState sa, sb;
+  sa.world = a;
+  sb.world = b;
+  EXPECT_EQ(encode_checkpoint(sa), encode_checkpoint(sb));
+}
+
+TEST(CheckpointWorld, RestoredPileStepsBitForBit) {
+  // the pile's floes are in contact at the save: tangential springs travel in the history
+  const Scene scene = load_scene(test_scene("pile.toml"), {});
+  World w(scene);
+  for (int i = 0; i < 400; ++i) w.step();
+  ASSERT_FALSE(w.save().contact_history.empty());
+  expect_restored_world_continues("pile.toml", 400, 400);
+}
+
+TEST(CheckpointWorld, RestoredWaveLayerStepsBitForBit) {
+  expect_restored_world_continues("wave_layer.toml", 300, 300);
+}
+
+}  // namespace
