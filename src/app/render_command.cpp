@@ -50,7 +50,7 @@ int render_run(const RenderOptions& opt, bool camera_given) {
   if (!fs::exists(scene_path))
     throw InputError(run_dir.string() + "/run.json names the scene '" + scene_path +
                      "', which cannot be found from here (run pancake render from the folder pancake run ran in)");
-  const Scene scene = load_scene(scene_path);
+  const Scene scene = load_scene(scene_path, read_run_overrides(run_dir));
 
   std::vector<SnapshotEntry> entries;
   for (const auto& e : read_snapshot_index(run_dir))

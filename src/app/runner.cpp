@@ -78,14 +78,21 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   // everything that can be refused is checked before the folder is touched
   World world(scene);
+  // what a checkpoint must have been made with: the scene file's bytes and the --set overrides
+  std::string identity = scene.sha256;
+  for (const std::string& o : scene.overrides) {
+    identity += '\n';
+    identity += o;
+  }
   const bool resuming = options.mode == FolderMode::resume;
   std::optional<CheckpointState> checkpoint;
   if (resuming) {
     prepare_run_folder(options.out, options.mode);  // refuses a folder without a checkpoint
     checkpoint = read_checkpoint(options.out);
-    if (checkpoint->scene_sha256 != scene.sha256)
+    if (checkpoint->scene_sha256 != identity)
       throw InputError("--resume: the scene " + scene.path + " is not the one " + options.out.string() +
-                       " was run with (its sha256 differs from the checkpoint's); nothing was touched");
+                       " was run with (the file's sha256 or the --set overrides differ from the checkpoint's); "
+                       "nothing was touched");
     if (checkpoint->dt != world.dt())
       throw InputError("--resume: the scene " + scene.path + " now runs with dt = " + std::to_string(world.dt()) +
                        " s, the checkpoint with " + std::to_string(checkpoint->dt) +
@@ -124,7 +131,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   const auto start = Clock::now();
   auto save_checkpoint = [&] {
     CheckpointState s;
-    s.scene_sha256 = scene.sha256;
+    s.scene_sha256 = identity;
     s.dt = dt;
     s.world = world.save();
     s.series_text = series.text();

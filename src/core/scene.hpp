@@ -116,6 +116,7 @@ struct RenderConfig {
 struct Scene {
   std::string path;    // file it was read from
   std::string sha256;  // of the file's bytes
+  std::vector<std::string> overrides;  // the --set KEY=VALUE applied on top of the file
 
   RunConfig run;
   DomainConfig domain;

@@ -16,7 +16,7 @@ std::string run_json(const World& world, const RunInfo& info) {
   // absolute, so that `pancake render` finds the scene from any folder
   std::error_code ec;
   const std::filesystem::path abs = std::filesystem::absolute(s.path, ec);
-  j.begin_object("scene").field("path", ec ? s.path : abs.lexically_normal().string()).field("sha256", s.sha256).end_object();
+  j.begin_object("scene").field("path", ec ? s.path : abs.lexically_normal().string()).field("sha256", s.sha256).field("overrides", s.overrides).end_object();
   j.field("seed", static_cast<unsigned long long>(s.run.seed));
   j.field("dt", world.dt());
   j.field("dt_automatic", world.time_step().automatic ? "yes" : "no");

@@ -120,20 +120,17 @@ std::vector<SnapshotFloe> read_snapshot(const fs::path& file) {
   return floes;
 }
 
-std::string read_run_scene_path(const fs::path& run_dir) {
-  const fs::path file = run_dir / "run.json";
-  if (!fs::exists(file)) throw InputError(file.string() + ": missing (is this a run folder?)");
-  const std::string text = slurp(file);
-  // run.json is written by io/run_info.cpp: "scene": {"path": "...", "sha256": "..."}
-  const std::size_t scene = text.find("\"scene\"");
-  const std::size_t key = scene == std::string::npos ? scene : text.find("\"path\"", scene);
-  std::size_t quote = key == std::string::npos ? key : text.find(':', key);
-  quote = quote == std::string::npos ? quote : text.find('"', quote);
-  if (quote == std::string::npos) throw InputError(file.string() + ": no scene.path");
-  std::string path;
+namespace {
+
+// the JSON string whose opening quote is at text[quote]; `end` gets the index after it
+std::string parse_json_string(const std::string& text, std::size_t quote, const fs::path& file, std::size_t& end) {
+  std::string out;
   for (std::size_t i = quote + 1; i < text.size(); ++i) {
     char c = text[i];
-    if (c == '"') return path;
+    if (c == '"') {
+      end = i + 1;
+      return out;
+    }
     if (c == '\\' && i + 1 < text.size()) {
       c = text[++i];
       switch (c) {
@@ -143,7 +140,7 @@ std::string read_run_scene_path(const fs::path& run_dir) {
         case 'b': c = '\b'; break;
         case 'f': c = '\f'; break;
         case 'u': {  // \u00XX only (what json_escape writes for control characters)
-          if (i + 4 >= text.size()) throw InputError(file.string() + ": bad escape in scene.path");
+          if (i + 4 >= text.size()) throw InputError(file.string() + ": bad escape in a string");
           c = char(std::stoi(text.substr(i + 1, 4), nullptr, 16));
           i += 4;
           break;
@@ -151,9 +148,56 @@ std::string read_run_scene_path(const fs::path& run_dir) {
         default: break;  // \" \\ \/
       }
     }
-    path += c;
+    out += c;
   }
-  throw InputError(file.string() + ": unterminated scene.path");
+  throw InputError(file.string() + ": unterminated string");
+}
+
+// run.json's text and the position of a key inside its "scene" object (npos: absent)
+std::size_t scene_key(const std::string& text, const char* key) {
+  const std::size_t scene = text.find("\"scene\"");
+  if (scene == std::string::npos) return scene;
+  const std::size_t close = text.find('}', scene);
+  const std::size_t k = text.find(key, scene);
+  return k < close ? k : std::string::npos;
+}
+
+}  // namespace
+
+std::string read_run_scene_path(const fs::path& run_dir) {
+  const fs::path file = run_dir / "run.json";
+  if (!fs::exists(file)) throw InputError(file.string() + ": missing (is this a run folder?)");
+  const std::string text = slurp(file);
+  // run.json is written by io/run_info.cpp: "scene": {"path": "...", "sha256": "...", ...}
+  const std::size_t key = scene_key(text, "\"path\"");
+  std::size_t quote = key == std::string::npos ? key : text.find(':', key);
+  quote = quote == std::string::npos ? quote : text.find('"', quote);
+  if (quote == std::string::npos) throw InputError(file.string() + ": no scene.path");
+  std::size_t end = 0;
+  return parse_json_string(text, quote, file, end);
+}
+
+std::vector<std::string> read_run_overrides(const fs::path& run_dir) {
+  const fs::path file = run_dir / "run.json";
+  const std::string text = slurp(file);
+  std::vector<std::string> out;
+  const std::size_t key = scene_key(text, "\"overrides\"");
+  if (key == std::string::npos) return out;  // written before overrides were recorded
+  std::size_t pos = text.find('[', key);
+  if (pos == std::string::npos) throw InputError(file.string() + ": bad scene.overrides");
+  // strings may hold brackets and commas themselves: walk the array token by token
+  for (++pos; pos < text.size();) {
+    const char c = text[pos];
+    if (c == ']') return out;
+    if (c == '"') {
+      out.push_back(parse_json_string(text, pos, file, pos));
+    } else if (c == ',' || c == ' ' || c == '\n' || c == '\t' || c == '\r') {
+      ++pos;
+    } else {
+      throw InputError(file.string() + ": bad scene.overrides");
+    }
+  }
+  throw InputError(file.string() + ": unterminated scene.overrides");
 }
 
 }  // namespace pancake

@@ -34,5 +34,7 @@ std::vector<SnapshotFloe> read_snapshot(const std::filesystem::path& file);
 
 // run.json's scene.path (as it was given to `pancake run`)
 std::string read_run_scene_path(const std::filesystem::path& run_dir);
+// run.json's scene.overrides: the --set KEY=VALUE the run was made with (empty for older runs)
+std::vector<std::string> read_run_overrides(const std::filesystem::path& run_dir);
 
 }  // namespace pancake

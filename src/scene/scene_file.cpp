@@ -673,7 +673,9 @@ Scene parse_scene_text(const std::string& toml_text, const std::string& source_n
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  return parse_scene_text(read_file_bytes(path), path.string(), overrides);
+  Scene scene = parse_scene_text(read_file_bytes(path), path.string(), overrides);
+  scene.overrides = overrides;
+  return scene;
 }
 
 std::vector<std::string> valid_scene_keys() {

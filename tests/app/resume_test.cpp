@@ -168,21 +168,25 @@ TEST(Resume, ChangedSceneIsRefusedNamingIt) {
   ASSERT_EQ(run_pancake(run_args(scene.string(), out, "--set output.checkpoint_interval=0.1")).exit_code, 0);
   const std::string series = read_file(out / "series.csv");
   write_file(scene, read_file(test_scene("pile.toml")) + "\n# changed\n");
-  const auto r = run_pancake(run_args(scene.string(), out, "--resume"));
+  const auto r = run_pancake(run_args(scene.string(), out, "--set output.checkpoint_interval=0.1 --resume"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, scene.string())) << r.output;
   EXPECT_TRUE(contains(r.output, "sha256")) << r.output;
   EXPECT_EQ(read_file(out / "series.csv"), series);
 }
 
-TEST(Resume, ChangedTimeStepIsRefused) {
+TEST(Resume, ChangedOverridesAreRefused) {
+  // a different --set (here one that also changes the time step) is a different run
   TempDir dir;
   const fs::path out = dir / "out";
   const std::string scene = test_scene("pile.toml");
   ASSERT_EQ(run_pancake(run_args(scene, out, "--set output.checkpoint_interval=0.1")).exit_code, 0);
-  const auto r = run_pancake(run_args(scene, out, "--set contact.stiffness=200e3 --resume"));
+  const std::string series = read_file(out / "series.csv");
+  const auto r = run_pancake(
+      run_args(scene, out, "--set output.checkpoint_interval=0.1 --set contact.stiffness=200e3 --resume"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "dt")) << r.output;
+  EXPECT_TRUE(contains(r.output, "--set overrides")) << r.output;
+  EXPECT_EQ(read_file(out / "series.csv"), series);
 }
 
 }  // namespace
