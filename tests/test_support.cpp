@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -53,6 +54,24 @@ CommandResult run_command(const std::string& command_line) {
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+std::vector<std::pair<std::string, std::string>> tree(const std::filesystem::path& dir) {
+  std::vector<std::pair<std::string, std::string>> entries;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    entries.emplace_back(std::filesystem::relative(e.path(), dir).string(),
+                         e.is_regular_file() ? read_file(e.path()) : std::string("<dir>"));
+  std::sort(entries.begin(), entries.end());
+  return entries;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(line);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!line.empty() && line.back() == sep) parts.emplace_back();
+  return parts;
 }
 
 std::string test_scene(const std::string& name) { return std::string(PANCAKE_TEST_SCENES) + "/" + name; }

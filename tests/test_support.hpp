@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace pancake::testing {
 
@@ -34,6 +36,11 @@ CommandResult run_pancake(const std::string& args);
 
 // runs an arbitrary shell command line
 CommandResult run_command(const std::string& command_line);
+
+// every path under dir, relative, sorted, with the bytes of each file ("<dir>" for folders)
+std::vector<std::pair<std::string, std::string>> tree(const std::filesystem::path& dir);
+// the cells of a CSV line (a trailing separator gives a last empty cell)
+std::vector<std::string> split(const std::string& line, char sep = ',');
 
 // path of a scene under tests/scenes/
 std::string test_scene(const std::string& name);

@@ -13,6 +13,7 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+using pancake::testing::tree;
 using pancake::testing::CommandResult;
 using pancake::testing::read_file;
 using pancake::testing::run_pancake;
@@ -39,15 +40,6 @@ void replace_all(std::string& text, const std::string& from, const std::string& 
     text.replace(at, from.size(), to);
 }
 
-// every path under dir, relative, sorted, with the bytes of each file
-std::vector<std::pair<std::string, std::string>> tree(const fs::path& dir) {
-  std::vector<std::pair<std::string, std::string>> entries;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    entries.emplace_back(fs::relative(e.path(), dir).string(),
-                         e.is_regular_file() ? read_file(e.path()) : std::string("<dir>"));
-  std::sort(entries.begin(), entries.end());
-  return entries;
-}
 
 // ---- --help ----
 

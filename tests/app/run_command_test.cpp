@@ -21,6 +21,8 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+using pancake::testing::tree;
+using pancake::testing::split;
 using pancake::testing::CommandResult;
 using pancake::testing::read_file;
 using pancake::testing::run_pancake;
@@ -181,24 +183,7 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(line);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!line.empty() && line.back() == sep) parts.emplace_back();
-  return parts;
-}
 
-// every path under dir, relative, sorted, with the bytes of each file
-std::vector<std::pair<std::string, std::string>> tree(const fs::path& dir) {
-  std::vector<std::pair<std::string, std::string>> entries;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    entries.emplace_back(fs::relative(e.path(), dir).string(),
-                         e.is_regular_file() ? read_file(e.path()) : std::string("<dir>"));
-  std::sort(entries.begin(), entries.end());
-  return entries;
-}
 
 // the rows of snapshots/index.csv after its header
 struct IndexRow {

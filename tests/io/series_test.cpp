@@ -16,6 +16,7 @@
 namespace fs = std::filesystem;
 using pancake::SeriesRecorder;
 using pancake::World;
+using pancake::testing::split;
 using pancake::testing::read_file;
 using pancake::testing::TempDir;
 
@@ -43,14 +44,6 @@ position = 10.0
 
 pancake::Scene barrier_scene() { return pancake::parse_scene_text(kBarrierScene, "series_test.toml"); }
 
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(line);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!line.empty() && line.back() == sep) parts.emplace_back();
-  return parts;
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
