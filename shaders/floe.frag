@@ -1,6 +1,6 @@
 #version 450 core
-// Floes coloured by a value (height above the still water) through viridis, lit by one
-// directional light.
+// Floes coloured by a value (height, speed or layer: src/render/color_map.hpp) through
+// viridis, lit by one directional light.
 in vec3 v_normal;
 in vec3 v_world;
 in float v_value;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -22,6 +23,7 @@
 #include "io/run_info.hpp"
 #include "io/series.hpp"
 #include "io/snapshots.hpp"
+#include "render/run_recorder.hpp"
 
 namespace pancake::app {
 
@@ -78,6 +80,9 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   // everything that can be refused is checked before the folder is touched
   World world(scene);
+  // rendering during the run, when [render] asks for it (checked here too: size, camera, colour)
+  std::unique_ptr<render::RunRecorder> recorder;
+  if (render::RunRecorder::wanted(scene)) recorder = std::make_unique<render::RunRecorder>(scene, options.out);
   // what a checkpoint must have been made with: the scene file's bytes and the --set overrides
   std::string identity = scene.sha256;
   for (const std::string& o : scene.overrides) {
@@ -126,6 +131,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     snapshots.write(world.steps(), world.time(), world.floes());
     profile.add(world.time(), world.floes());
     profile.write(profile_file);
+    if (recorder) recorder->add(world.time(), world.floes());
     last_snapshot_step = world.steps();
   };
   const auto start = Clock::now();
@@ -171,6 +177,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     wall_before = previous_wall_seconds(options.out);
     info.wall_seconds = wall_before;
     checkpoint.reset();
+    if (recorder) recorder->catch_up(world.time());
     if (!options.quiet)
       std::printf("resuming %s at t = %g s (step %llu)\n", options.out.c_str(), world.time(),
                   static_cast<unsigned long long>(world.steps()));
@@ -224,6 +231,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   if (last_snapshot_step != world.steps()) write_snapshot();
   // and checkpointed, so that resuming a finished run rewrites the same files
   if (status == exit_ok && out.checkpoint_interval > 0) save_checkpoint();
+  if (recorder) recorder->finish();
 
   info.wall_seconds = wall_before + wall;
   info.status = status == exit_ok ? "completed" : "failed: " + failure;

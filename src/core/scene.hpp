@@ -111,6 +111,13 @@ struct CameraConfig {
 struct RenderConfig {
   std::string camera = "fig2";                 // preset used by default
   std::map<std::string, CameraConfig> cameras; // user presets, by name
+  // rendering during `pancake run` (one frame per snapshot), when video or frames is set
+  std::string video;                    // .mp4 written into the run folder ("": none)
+  bool frames = false;                  // PNG frames into OUT/frames/
+  std::array<int, 2> size{1280, 720};   // pixels, even
+  int fps = 25;                         // video frames per second
+  std::string color = "height";         // height | speed | layer
+  bool overlay = true;                  // time, wave height, scale bar, colour legend
 };
 
 struct Scene {

@@ -103,34 +103,23 @@ std::vector<double> smooth(const std::vector<double>& t, const std::vector<doubl
   return out;
 }
 
-void plot_barrier_force(const std::vector<ForceSeries>& runs, const std::filesystem::path& file,
-                        const std::string& title) {
-  const std::string ext = file.extension().string();
-  const char* device = ext == ".pdf" ? "pdfcairo" : ext == ".svg" ? "svgcairo" : ext == ".png" ? "pngcairo" : nullptr;
-  if (!device) throw InputError(file.string() + ": the figure must be .pdf, .svg or .png");
-  if (runs.empty()) throw InputError("plot: no runs");
+namespace {
 
-  double tmax = 0.0, fmax = 0.0;
-  for (const auto& r : runs) {
-    tmax = std::max(tmax, r.t.back());
-    for (double f : r.force) fmax = std::max(fmax, f / 1000.0);
+// the axes, the curves and the legend on the current PLplot stream, after plinit: the one
+// drawing that every output of the figure shares
+void draw_force_figure(const std::vector<ForceSeries>& runs, const std::string& title, const ForcePlotRange& range) {
+  double tmax = range.t_max, fmax = range.force_max;
+  if (!(tmax > 0.0))
+    for (const auto& r : runs) tmax = std::max(tmax, r.t.back());
+  if (!(fmax > 0.0)) {
+    for (const auto& r : runs)
+      for (double f : r.force) fmax = std::max(fmax, 1.1 * f / 1000.0);
+    if (!(fmax > 0.0)) fmax = 1.1;
   }
-  if (!(fmax > 0.0)) fmax = 1.0;
-
-  // PLplot writes the file itself; draw to a temporary name and rename, like every output
-  std::string tmp_name = ".";
-  tmp_name += file.filename().string();
-  tmp_name += ".tmp";
-  const std::filesystem::path tmp = file.parent_path() / tmp_name;
-  plsdev(device);
-  plsfnam(tmp.c_str());
-  plspage(0, 0, ext == ".png" ? 1200 : 800, ext == ".png" ? 800 : 533, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(1, 0, 0, 0);
-  plinit();
+  if (!(tmax > 0.0)) tmax = 1.0;
   plfont(2);
   plcol0(1);
-  plenv(0.0, tmax, 0.0, 1.1 * fmax, 0, 0);
+  plenv(0.0, tmax, 0.0, fmax, 0, 0);
   pllab("time (s)", "force on the barrier (kN)", title.c_str());
 
   // a colour-blind-safe palette (Okabe-Ito)
@@ -145,11 +134,14 @@ void plot_barrier_force(const std::vector<ForceSeries>& runs, const std::filesys
     plscol0(c, palette[i % 7][0], palette[i % 7][1], palette[i % 7][2]);
     colors[i] = c;
     texts[i] = runs[i].label.c_str();
-    std::vector<double> kn(runs[i].force.size());
-    for (std::size_t k = 0; k < kn.size(); ++k) kn[k] = runs[i].force[k] / 1000.0;
+    std::size_t count = runs[i].t.size();
+    if (range.t_now >= 0.0)
+      count = std::size_t(std::upper_bound(runs[i].t.begin(), runs[i].t.end(), range.t_now) - runs[i].t.begin());
+    std::vector<double> kn(count);
+    for (std::size_t k = 0; k < count; ++k) kn[k] = runs[i].force[k] / 1000.0;
     plcol0(c);
     plwidth(2.0);
-    plline(static_cast<PLINT>(kn.size()), runs[i].t.data(), kn.data());
+    if (count > 0) plline(static_cast<PLINT>(count), runs[i].t.data(), kn.data());
   }
   plwidth(1.0);
   plcol0(1);
@@ -159,10 +151,50 @@ void plot_barrier_force(const std::vector<ForceSeries>& runs, const std::filesys
            0.03, 0.03, 0.1, 0, 1, 1, 0, 0, n, opts.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(),
            texts.data(), nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(),
            nullptr, nullptr, nullptr, nullptr);
+}
+
+}  // namespace
+
+void plot_barrier_force(const std::vector<ForceSeries>& runs, const std::filesystem::path& file,
+                        const std::string& title) {
+  const std::string ext = file.extension().string();
+  const char* device = ext == ".pdf" ? "pdfcairo" : ext == ".svg" ? "svgcairo" : ext == ".png" ? "pngcairo" : nullptr;
+  if (!device) throw InputError(file.string() + ": the figure must be .pdf, .svg or .png");
+  if (runs.empty()) throw InputError("plot: no runs");
+
+  // PLplot writes the file itself; draw to a temporary name and rename, like every output
+  std::string tmp_name = ".";
+  tmp_name += file.filename().string();
+  tmp_name += ".tmp";
+  const std::filesystem::path tmp = file.parent_path() / tmp_name;
+  plsdev(device);
+  plsfnam(tmp.c_str());
+  plspage(0, 0, ext == ".png" ? 1200 : 800, ext == ".png" ? 800 : 533, 0, 0);
+  plscolbg(255, 255, 255);
+  plscol0(1, 0, 0, 0);
+  plinit();
+  draw_force_figure(runs, title, {});
   plend();
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
+}
+
+std::vector<std::uint8_t> plot_barrier_force_rgba(const std::vector<ForceSeries>& runs, const std::string& title,
+                                                  int width, int height, const ForcePlotRange& range) {
+  if (runs.empty()) throw InputError("plot: no runs");
+  if (width <= 0 || height <= 0) throw std::invalid_argument("plot: the image size must be positive");
+  // memcairo draws over what the buffer holds: start from a white page
+  std::vector<std::uint8_t> rgba(std::size_t(width) * std::size_t(height) * 4, 255);
+  plsdev("memcairo");
+  plsmema(width, height, rgba.data());
+  plscolbg(255, 255, 255);
+  plscol0(1, 0, 0, 0);
+  plinit();
+  draw_force_figure(runs, title, range);
+  plend();
+  for (std::size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
+  return rgba;
 }
 
 }  // namespace pancake

@@ -2,6 +2,7 @@
 // Figure 3), drawn by PLplot's cairo drivers: vector PDF and SVG, or PNG.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,8 +22,20 @@ ForceSeries read_force_series(const std::filesystem::path& run_dir);
 // centred moving average over a window of `seconds` (0: unchanged)
 std::vector<double> smooth(const std::vector<double>& t, const std::vector<double>& y, double seconds);
 
+// the axes' extent: time 0..t_max, force 0..f_max (kN); from the runs when not given
+struct ForcePlotRange {
+  double t_max = 0.0;     // s; 0: the last time of the runs
+  double force_max = 0.0; // kN; 0: 1.1 x the largest force of the runs
+  double t_now = -1.0;    // s; >= 0: draw each run only up to this time (a movie's growing plot)
+};
+
 // the figure, its format from the file's extension (.pdf, .svg, .png); force in kN
 void plot_barrier_force(const std::vector<ForceSeries>& runs, const std::filesystem::path& file,
                         const std::string& title);
+
+// the same figure drawn into memory (PLplot's memcairo device) as RGBA8, top row first, of
+// width x height pixels: what a movie frame shows beside the 3-D view
+std::vector<std::uint8_t> plot_barrier_force_rgba(const std::vector<ForceSeries>& runs, const std::string& title,
+                                                  int width, int height, const ForcePlotRange& range = {});
 
 }  // namespace pancake

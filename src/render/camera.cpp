@@ -7,6 +7,55 @@
 
 namespace pancake::render {
 
+namespace {
+using V3 = std::array<double, 3>;
+V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 normalized(V3 a) {
+  const double n = std::sqrt(dot(a, a));
+  return n > 0 ? V3{a[0] / n, a[1] / n, a[2] / n} : V3{0, 0, 1};
+}
+}  // namespace
+
+std::array<double, 16> view_projection(const Camera& cam, double aspect, double near, double far) {
+  const V3 f = normalized(sub(cam.target, cam.position));
+  V3 up{0, 0, 1};
+  if (std::abs(dot(f, up)) > 0.999) up = {0, 1, 0};
+  const V3 s = normalized(cross(f, up));
+  const V3 u = cross(s, f);
+  std::array<double, 16> view{};
+  view[0] = s[0]; view[4] = s[1]; view[8] = s[2]; view[12] = -dot(s, cam.position);
+  view[1] = u[0]; view[5] = u[1]; view[9] = u[2]; view[13] = -dot(u, cam.position);
+  view[2] = -f[0]; view[6] = -f[1]; view[10] = -f[2]; view[14] = dot(f, cam.position);
+  view[15] = 1;
+  const double t = 1.0 / std::tan(0.5 * cam.fov * std::numbers::pi / 180.0);
+  std::array<double, 16> proj{};
+  proj[0] = t / aspect;
+  proj[5] = t;
+  proj[10] = (far + near) / (near - far);
+  proj[11] = -1;
+  proj[14] = 2 * far * near / (near - far);
+  std::array<double, 16> m{};
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) {
+      double v = 0;
+      for (int k = 0; k < 4; ++k) v += proj[k * 4 + r] * view[c * 4 + k];
+      m[c * 4 + r] = v;
+    }
+  return m;
+}
+
+std::optional<std::array<double, 2>> project_to_pixel(const Camera& cam, int width, int height,
+                                                      const std::array<double, 3>& p) {
+  const auto m = view_projection(cam, double(width) / double(height));
+  double clip[4];
+  for (int r = 0; r < 4; ++r) clip[r] = m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r];
+  if (!(clip[3] > 0.0)) return std::nullopt;
+  const double nx = clip[0] / clip[3], ny = clip[1] / clip[3];
+  return std::array<double, 2>{0.5 * (nx + 1.0) * width, 0.5 * (1.0 - ny) * height};
+}
+
 double barrier_x(const Scene& scene) {
   if (scene.barrier && scene.barrier->position > 0.0) return scene.barrier->position;
   return scene.domain.length;

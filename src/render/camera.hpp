@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,14 @@ struct Camera {
   std::array<double, 3> target{0, 0, 0};
   double fov = 40.0;  // degrees, vertical
 };
+
+// projection * view (OpenGL clip space), column-major: row r, column c at m[c * 4 + r]
+std::array<double, 16> view_projection(const Camera& camera, double aspect, double near = 0.1, double far = 5000.0);
+
+// pixel coordinates (x to the right, y down from the top row) of a world point in a frame of
+// width x height; nullopt when it is behind the camera
+std::optional<std::array<double, 2>> project_to_pixel(const Camera& camera, int width, int height,
+                                                      const std::array<double, 3>& point);
 
 // x of the barrier, or the end of the domain when the scene has none
 double barrier_x(const Scene& scene);

@@ -142,40 +142,10 @@ using Mat4 = std::array<float, 16>;  // column-major
 using V3 = std::array<double, 3>;
 
 V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 normalized(V3 a) {
   const double n = std::sqrt(dot(a, a));
   return n > 0 ? V3{a[0] / n, a[1] / n, a[2] / n} : V3{0, 0, 1};
-}
-
-// projection * view as doubles, row r column c at m[c * 4 + r]
-std::array<double, 16> view_projection(const Camera& cam, double aspect, double near, double far) {
-  const V3 f = normalized(sub(cam.target, cam.position));
-  V3 up{0, 0, 1};
-  if (std::abs(dot(f, up)) > 0.999) up = {0, 1, 0};
-  const V3 s = normalized(cross(f, up));
-  const V3 u = cross(s, f);
-  std::array<double, 16> view{};
-  view[0] = s[0]; view[4] = s[1]; view[8] = s[2]; view[12] = -dot(s, cam.position);
-  view[1] = u[0]; view[5] = u[1]; view[9] = u[2]; view[13] = -dot(u, cam.position);
-  view[2] = -f[0]; view[6] = -f[1]; view[10] = -f[2]; view[14] = dot(f, cam.position);
-  view[15] = 1;
-  const double t = 1.0 / std::tan(0.5 * cam.fov * std::numbers::pi / 180.0);
-  std::array<double, 16> proj{};
-  proj[0] = t / aspect;
-  proj[5] = t;
-  proj[10] = (far + near) / (near - far);
-  proj[11] = -1;
-  proj[14] = 2 * far * near / (near - far);
-  std::array<double, 16> m{};
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) {
-      double v = 0;
-      for (int k = 0; k < 4; ++k) v += proj[k * 4 + r] * view[c * 4 + k];
-      m[c * 4 + r] = v;
-    }
-  return m;
 }
 
 // sphero-disk of core radius r1 and rim radius r2 (Minkowski sum of a disk and a sphere): a
@@ -205,10 +175,12 @@ Mesh sphero_disk(double r1, double r2, int segments, int arc_steps) {
       m.vertices.insert(m.vertices.end(), v, v + 6);
     }
   }
+  // the caps are fans about the axis: leave out the triangles with two corners on it
   for (int s = 0; s < segments; ++s)
     for (int k = 0; k + 1 < rings; ++k) {
       const unsigned a = unsigned(s * rings + k), b = unsigned((s + 1) * rings + k);
-      m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+      if (profile[std::size_t(k)].r > 0) m.indices.insert(m.indices.end(), {a, b, a + 1});
+      if (profile[std::size_t(k) + 1].r > 0) m.indices.insert(m.indices.end(), {a + 1, b, b + 1});
     }
   return m;
 }
@@ -233,6 +205,9 @@ struct Renderer::Impl {
   GLsizei water_vertex_count = 0;
   std::vector<float> water_vertices;
   double floe_radius = 0.5;
+  float color_min = 0.0f, color_max = 1.0f;
+  std::vector<std::pair<double, const FloePose*>> visible;  // squared distance, floe
+  std::vector<std::uint8_t> readback;                       // bottom row first, reused
 
   Impl(GlContext& c, const Scene& s) : context(c), gl(c.gl()), scene(s) {}
 
@@ -276,7 +251,10 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(GlContext& context, int width, int height, const Scene& scene, const fs::path& shader_dir)
+int default_msaa_samples(int width, int height) { return std::int64_t(width) * height < 1280 * 720 ? 4 : 0; }
+
+Renderer::Renderer(GlContext& context, int width, int height, const Scene& scene, int msaa_samples,
+                   const fs::path& shader_dir)
     : impl_(std::make_unique<Impl>(context, scene)), width_(width), height_(height) {
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
     throw InputError("renderer: frame size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -296,27 +274,45 @@ Renderer::Renderer(GlContext& context, int width, int height, const Scene& scene
     else
       gl.RenderbufferStorage(GL_RENDERBUFFER, format, width, height);
   };
-  renderbuffer(m.rb_color_msaa, 4, GL_RGBA8);
-  renderbuffer(m.rb_depth_msaa, 4, GL_DEPTH_COMPONENT24);
-  renderbuffer(m.rb_color, 0, GL_RGBA8);
+  samples_ = msaa_samples < 0 ? default_msaa_samples(width, height) : msaa_samples;
+  if (samples_ != 0 && samples_ != 2 && samples_ != 4 && samples_ != 8)
+    throw InputError("renderer: " + std::to_string(samples_) + " MSAA samples: expected 0 (off), 2, 4 or 8");
+  GLint max_samples = 0;
+  gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (samples_ > max_samples)
+    throw InputError("renderer: " + std::to_string(samples_) + " MSAA samples, but this OpenGL (" +
+                     context.description() + ") has at most " + std::to_string(max_samples));
+  // with MSAA: draw multisampled, resolve into a plain buffer; without: draw into the plain one
+  renderbuffer(m.rb_color_msaa, samples_, GL_RGBA8);
+  renderbuffer(m.rb_depth_msaa, samples_, GL_DEPTH_COMPONENT24);
+  if (samples_ > 0) renderbuffer(m.rb_color, 0, GL_RGBA8);
   gl.GenFramebuffers(1, &m.fbo_msaa);
   gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_msaa);
   gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.rb_color_msaa);
   gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.rb_depth_msaa);
   if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("renderer: the 4x multisampled framebuffer is incomplete");
-  gl.GenFramebuffers(1, &m.fbo_resolve);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_resolve);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.rb_color);
-  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("renderer: the resolve framebuffer is incomplete");
+    throw std::runtime_error("renderer: the drawing framebuffer is incomplete");
+  if (samples_ > 0) {
+    gl.GenFramebuffers(1, &m.fbo_resolve);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_resolve);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.rb_color);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("renderer: the resolve framebuffer is incomplete");
+  } else {
+    m.fbo_resolve = m.fbo_msaa;
+  }
 
   // floe mesh: d = 2 (R1 + R2), h = 2 R2
   const double r2 = 0.5 * scene.floes.thickness;
   const double r1 = std::max(0.0, 0.5 * scene.floes.diameter - r2);
   m.floe_radius = r1 + r2;
-  m.make_lod(m.near_mesh, sphero_disk(r1, r2, 32, 6));
-  m.make_lod(m.far_mesh, sphero_disk(r1, r2, 12, 1));
+  m.color_min = float(-0.5 * scene.floes.thickness);
+  m.color_max = float(6.0 * scene.floes.thickness);
+  // near: a rounded rim (240 triangles); far (beyond 40 diameters, under about 30 pixels
+  // across at 1280 wide): an octagonal prism (32 triangles), since the triangle count is what
+  // llvmpipe pays for with thousands of floes
+  m.make_lod(m.near_mesh, sphero_disk(r1, r2, 24, 4));
+  m.make_lod(m.far_mesh, sphero_disk(r1, r2, 8, 1));
   gl.GenVertexArrays(1, &m.vao_empty);
 
   // barrier: a vertical wall at x = xb across the channel
@@ -359,7 +355,7 @@ Renderer::~Renderer() {
   gl.DeleteBuffers(3, bufs);
   for (GLuint p : {m.prog_floe, m.prog_surface, m.prog_sky}) gl.DeleteProgram(p);
   const GLuint fbos[] = {m.fbo_msaa, m.fbo_resolve};
-  gl.DeleteFramebuffers(2, fbos);
+  gl.DeleteFramebuffers(m.fbo_resolve == m.fbo_msaa ? 1 : 2, fbos);
   const GLuint rbs[] = {m.rb_color_msaa, m.rb_depth_msaa, m.rb_color};
   gl.DeleteRenderbuffers(3, rbs);
 }
@@ -426,17 +422,26 @@ void Renderer::draw(const std::vector<FloePose>& floes, double t, const Camera& 
       continue;
     }
     const V3 d = sub({f.x, f.y, f.z}, camera.position);
-    std::vector<float>& out = dot(d, d) < lod_distance * lod_distance ? near_data : far_data;
-    out.insert(out.end(), {float(f.x), float(f.y), float(f.z), float(f.qw), float(f.qx), float(f.qy), float(f.qz),
-                           float(f.z)});  // colour: height above the still water (z = 0)
+    m.visible.push_back({dot(d, d), &f});
   }
+  // front to back, so that the depth test rejects the hidden layers of a pile before they are
+  // shaded (ties broken by input order: the same frame whatever the sort does with equal keys)
+  std::sort(m.visible.begin(), m.visible.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  });
+  for (const auto& [distance2, fp] : m.visible) {
+    const FloePose& f = *fp;
+    std::vector<float>& out = distance2 < lod_distance * lod_distance ? near_data : far_data;
+    out.insert(out.end(), {float(f.x), float(f.y), float(f.z), float(f.qw), float(f.qx), float(f.qy), float(f.qz),
+                           float(std::isnan(f.value) ? f.z : f.value)});
+  }
+  m.visible.clear();
   stats_.drawn_near = near_data.size() / 8;
   stats_.drawn_far = far_data.size() / 8;
 
   gl.UseProgram(m.prog_floe);
   gl.UniformMatrix4fv(gl.GetUniformLocation(m.prog_floe, "u_view_proj"), 1, GL_FALSE, vpf.data());
-  const float thick = float(m.scene.floes.thickness);
-  gl.Uniform2f(gl.GetUniformLocation(m.prog_floe, "u_range"), -0.5f * thick, 6.0f * thick);
+  gl.Uniform2f(gl.GetUniformLocation(m.prog_floe, "u_range"), m.color_min, m.color_max);
   gl.Uniform3f(gl.GetUniformLocation(m.prog_floe, "u_light_dir"), float(light[0]), float(light[1]), float(light[2]));
   gl.Uniform3f(gl.GetUniformLocation(m.prog_floe, "u_eye"), eye[0], eye[1], eye[2]);
   for (auto [lod, data] : {std::pair{&m.near_mesh, &near_data}, std::pair{&m.far_mesh, &far_data}}) {
@@ -477,8 +482,10 @@ void Renderer::draw(const std::vector<FloePose>& floes, double t, const Camera& 
     }
     const double x0 = -100.0, x1 = m.scene.domain.length + 100.0;
     const double y0 = -60.0, y1 = m.scene.domain.width + 60.0;
-    const double dx = std::min(0.5, wave.length / 64.0);
-    const int n = int(std::ceil((x1 - x0) / dx));
+    // 48 segments a wavelength: the chord sags at most H/2 (1 - cos(pi/48)), 4 mm for the
+    // paper's waves, well under a floe's thickness; calm water is one quad
+    const int n = wave.height > 0 ? int(std::ceil((x1 - x0) / (wave.length / 48.0))) : 1;
+    const double dx = (x1 - x0) / n;
     auto& v = m.water_vertices;
     v.clear();
     v.reserve(std::size_t(n) * 36);
@@ -507,13 +514,26 @@ void Renderer::draw(const std::vector<FloePose>& floes, double t, const Camera& 
   }
   gl.BindVertexArray(0);
 
-  // resolve the 4x multisampled frame
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_msaa);
-  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_resolve);
-  gl.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // resolve the multisampled frame
+  if (samples_ > 0) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_msaa);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_resolve);
+    gl.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   if (const GLenum e = gl.GetError(); e != GL_NO_ERROR)
     throw std::runtime_error("renderer: OpenGL error " + std::to_string(e) + " while drawing");
+}
+
+void Renderer::set_color_range(double min, double max) {
+  if (!(max > min)) throw std::invalid_argument("renderer: the colour range must have max > min");
+  impl_->color_min = float(min);
+  impl_->color_max = float(max);
+}
+
+void Renderer::finish() {
+  impl_->context.make_current();
+  impl_->gl.Finish();
 }
 
 Image Renderer::read_pixels() {
@@ -524,7 +544,8 @@ Image Renderer::read_pixels() {
   img.width = width_;
   img.height = height_;
   const std::size_t row = std::size_t(width_) * 4;
-  std::vector<std::uint8_t> bottom_up(row * std::size_t(height_));
+  std::vector<std::uint8_t>& bottom_up = m.readback;
+  bottom_up.resize(row * std::size_t(height_));
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_resolve);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);

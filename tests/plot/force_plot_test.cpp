@@ -63,5 +63,27 @@ TEST(ForcePlot, BadInputNamesTheProblem) {
   EXPECT_THROW(plot_barrier_force(runs, dir / "f.jpg", "test"), InputError);
 }
 
+TEST(ForcePlot, DrawsIntoMemoryAndGrowsWithTime) {
+  TempDir dir("pancake-plot-mem");
+  const std::vector<ForceSeries> runs = {read_force_series(fake_run(dir, "waves.height=3.5"))};
+  const auto count_coloured = [](const std::vector<std::uint8_t>& rgba) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < rgba.size(); i += 4)
+      if (rgba[i] < 100 && rgba[i + 2] > 120) ++n;  // the first run's blue (0, 114, 178)
+    return n;
+  };
+  const auto full = plot_barrier_force_rgba(runs, "t", 300, 200);
+  ASSERT_EQ(full.size(), 300u * 200u * 4u);
+  ForcePlotRange early;
+  early.t_now = 2.0;
+  const auto part = plot_barrier_force_rgba(runs, "t", 300, 200, early);
+  ForcePlotRange none;
+  none.t_now = -0.5 + 0.5;  // t = 0: only the first point, no line
+  const auto start = plot_barrier_force_rgba(runs, "t", 300, 200, none);
+  EXPECT_GT(count_coloured(full), count_coloured(part));
+  EXPECT_GT(count_coloured(part), count_coloured(start));
+  EXPECT_EQ(full[3], 255);
+}
+
 }  // namespace
 }  // namespace pancake

@@ -104,5 +104,35 @@ TEST_F(RenderCommand, VideoWritesAnMp4) {
   EXPECT_LT(bytes.find("moov"), bytes.find("mdat"));
 }
 
+TEST_F(RenderCommand, WithPlotDrawsTheForcePlotBesideTheView) {
+  const fs::path frames = *dir_ / "plot";
+  const auto r = run_pancake("render " + shell_quote(run_dir()) + " --frames " + shell_quote(frames) +
+                             " --size 320x120 --with-plot --color layer");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto png = render::read_png(frames / "frame_000004.png");
+  ASSERT_EQ(png.image.width, 320);
+  // the right 40 % is the plot: mostly white paper with dark axes and labels
+  std::size_t white = 0, dark = 0, total = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 192; x < 320; ++x) {
+      const auto* p = png.image.rgba.data() + (std::size_t(y) * 320 + std::size_t(x)) * 4;
+      ++total;
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) ++white;
+      if (p[0] < 80 && p[1] < 80 && p[2] < 80) ++dark;
+    }
+  EXPECT_GT(white, total / 2);
+  EXPECT_GT(dark, 100u);
+  // the left is the 3-D view: sky, not paper, in its top right corner
+  const auto* sky = png.image.rgba.data() + (std::size_t(60) * 320 + 100) * 4;
+  EXPECT_FALSE(sky[0] == 255 && sky[1] == 255 && sky[2] == 255);
+}
+
+TEST_F(RenderCommand, UnknownColourVariableIsBadInput) {
+  const auto r = run_pancake("render " + shell_quote(run_dir()) + " --frames " + shell_quote(*dir_ / "c") +
+                             " --color pink");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "height, speed or layer")) << r.output;
+}
+
 }  // namespace
 }  // namespace pancake

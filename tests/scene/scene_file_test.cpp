@@ -515,7 +515,7 @@ TEST(SceneFile, ValidKeysComeFromTheSchema) {
         "barrier.position", "inflow.zone", "output.checkpoint_interval", "render.camera",
         "render.cameras.<name>.fov"})
     EXPECT_EQ(unique.count(key), 1u) << key;
-  EXPECT_EQ(keys.size(), 42u);
+  EXPECT_EQ(keys.size(), 48u);
 }
 
 TEST(SceneFile, NamesOfTheChoices) {
