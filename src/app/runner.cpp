@@ -16,6 +16,7 @@
 #include "app/commands.hpp"
 #include "app/progress.hpp"
 #include "core/errors.hpp"
+#include "core/health.hpp"
 #include "core/world.hpp"
 #include "io/checkpoint.hpp"
 #include "io/profile.hpp"
@@ -31,13 +32,6 @@ int effective_threads(const Scene& scene, int requested) {
   int n = requested >= 0 ? requested : scene.run.threads;
   if (n <= 0) n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return n;
-}
-
-bool state_is_finite(const FloeArrays& f) {
-  for (std::size_t i = 0; i < f.size(); ++i)
-    if (!f.position[i].allFinite() || !f.velocity[i].allFinite() || !f.angular_velocity[i].allFinite())
-      return false;
-  return true;
 }
 
 void print_time_breakdown(const World& world, double wall) {
@@ -191,15 +185,16 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     world.step();
     info.floe_steps += world.floes().size();
     series.add_step(world);
-    if (world.time() >= next_row - 0.5 * dt) {
+    const bool row_due = world.time() >= next_row - 0.5 * dt;
+    if (row_due) {
       series.add_row(world);
       next_row += out.series_interval;
-      if (!state_is_finite(world.floes())) {
-        failure = "non-finite state at step " + std::to_string(world.steps()) + ", t = " +
-                  std::to_string(world.time()) + " s";
-        status = exit_numerical;
-        break;
-      }
+    }
+    // a numerical failure stops the run; the state it reached is kept for inspection below
+    if (const auto problem = check_health(world, row_due)) {
+      failure = problem->describe();
+      status = exit_numerical;
+      break;
     }
     if (world.time() >= next_snapshot - 0.5 * dt) {
       write_snapshot();
@@ -222,16 +217,19 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   if (series.interval_time > 0.0) series.add_row(world);
   series.write(series_file);
   if (last_snapshot_step != world.steps()) write_snapshot();
-  // and checkpointed, so that resuming a finished run rewrites the same files
-  if (status == exit_ok && out.checkpoint_interval > 0) save_checkpoint();
+  // and checkpointed, so that resuming a finished run rewrites the same files (a failed run's
+  // checkpoint holds the state that failed, for inspection)
+  if (out.checkpoint_interval > 0 || status != exit_ok) save_checkpoint();
 
   info.wall_seconds = wall_before + wall;
   info.status = status == exit_ok ? "completed" : "failed: " + failure;
   write_run_json(options.out, world, info);
   progress.finish(world.time());
   if (status != exit_ok) {
-    std::fprintf(stderr, "pancake run: numerical failure: %s; the final state is in %s\n", failure.c_str(),
-                 (options.out / "snapshots").c_str());
+    std::fprintf(stderr,
+                 "pancake run: numerical failure: %s; the run stopped there: its state is the last snapshot in "
+                 "%s and the checkpoint in %s, and everything written before stays\n",
+                 failure.c_str(), (options.out / "snapshots").c_str(), (options.out / "checkpoint").c_str());
     return status;
   }
   if (!options.quiet) {

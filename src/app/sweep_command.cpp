@@ -23,6 +23,7 @@ struct SweepOptions {
   std::string scene;
   std::string vary;
   std::string out;
+  std::vector<std::string> sets;  // --set overrides common to every run
   int jobs = 0;
   int threads = 1;
   bool force = false;
@@ -44,6 +45,10 @@ std::string self_path() {
 pid_t start_run(const std::string& exe, const SweepOptions& o, const std::string& key, const Variant& v) {
   std::vector<std::string> args = {exe, "run", o.scene, "-o", v.dir.string(), "--set", key + "=" + v.value,
                                    "--threads", std::to_string(o.threads), "--quiet"};
+  for (const std::string& set : o.sets) {
+    args.push_back("--set");
+    args.push_back(set);
+  }
   if (o.force) args.push_back("--force");
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("sweep: fork failed");
@@ -68,6 +73,7 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("SCENE", opt->scene, "scene file (TOML)")->required();
   sub->add_option("--vary", opt->vary, "KEY=V1,V2,... e.g. waves.height=3,3.5,4,4.5,5")->required();
   sub->add_option("-o,--output", opt->out, "folder for the runs (one subfolder each)")->required();
+  sub->add_option("--set", opt->sets, "override a scene key in every run, e.g. --set run.duration=60 (repeatable)");
   sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)")->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
       ->check(CLI::PositiveNumber);
@@ -84,7 +90,11 @@ CommandAction add_sweep_command(CLI::App& cli) {
       variants.push_back({v, std::filesystem::path(opt->out) / (key + "=" + v)});
     }
     // every variant is validated before anything runs or is written
-    for (const Variant& v : variants) load_scene(opt->scene, {key + "=" + v.value});
+    for (const Variant& v : variants) {
+      std::vector<std::string> overrides = opt->sets;
+      overrides.push_back(key + "=" + v.value);
+      load_scene(opt->scene, overrides);
+    }
 
     std::filesystem::create_directories(opt->out);
     const std::string exe = self_path();

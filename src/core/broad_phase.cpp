@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/parallel.hpp"
+#include "core/state.hpp"
+
 namespace pancake {
 
 BroadPhase::BroadPhase(double reach, double width) : reach_(reach), width_(width) {
@@ -18,31 +21,61 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
   const std::size_t n = positions.size();
   if (n < 2) return;
 
-  // columns in x cover the floes present; cells are at least `reach` wide in both directions
-  double xmin = positions[0].x(), xmax = xmin;
+  // columns in x cover the floes present, at least `reach` wide (wider when floes are spread
+  // far apart, so that the grid never holds more than a few cells per floe). A floe whose
+  // position is not finite gets no pairs: the run's health check reports it after the step.
+  double xmin = INFINITY, xmax = -INFINITY;
   for (const Vec3& p : positions) {
+    if (!p.allFinite()) continue;
     xmin = std::min(xmin, p.x());
     xmax = std::max(xmax, p.x());
   }
-  const int nx = std::max(1, static_cast<int>((xmax - xmin) / reach_) + 1);
+  if (!(xmin <= xmax)) return;
+  const double max_columns = 4.0 * static_cast<double>(n) + 16.0;
+  cell_x_ = std::max(reach_, (xmax - xmin) / max_columns);
+  const int nx = std::max(1, static_cast<int>(std::min(max_columns, (xmax - xmin) / cell_x_)) + 1);
   const std::size_t ncells = static_cast<std::size_t>(nx) * ny_;
 
-  // counting sort of slots into cells; within a cell, slots stay in increasing order
-  cell_start_.assign(ncells + 1, 0);
+  // counting sort of slots into cells (the last one, past the grid, holds the non-finite);
+  // within a cell, slots stay in increasing order
+  cell_start_.assign(ncells + 2, 0);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::min(nx - 1, static_cast<int>((positions[i].x() - xmin) / reach_));
-    const int cy = std::min(ny_ - 1, static_cast<int>(wrap_periodic(positions[i].y(), width_) / cell_y_));
-    cell_of_[i] = static_cast<std::uint32_t>(cx * ny_ + cy);
+    if (!positions[i].allFinite()) {
+      cell_of_[i] = static_cast<std::uint32_t>(ncells);
+    } else {
+      const int cx = std::min(nx - 1, static_cast<int>((positions[i].x() - xmin) / cell_x_));
+      const int cy = std::min(ny_ - 1, static_cast<int>(wrap_periodic(positions[i].y(), width_) / cell_y_));
+      cell_of_[i] = static_cast<std::uint32_t>(cx * ny_ + cy);
+    }
     ++cell_start_[cell_of_[i] + 1];
   }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c <= ncells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  ncells_ = ncells;
 
+  // each floe's pairs (with later slots) on their own; blocks of consecutive slots go to the
+  // threads and are joined in slot order, so the list is the same for any thread count
+  const int threads = n >= parallel_min_floes ? max_threads() : 1;
+  if (static_cast<int>(per_thread_.size()) < threads) per_thread_.resize(threads);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int t = thread_index();
+    const int nt = thread_count();
+    std::vector<CandidatePair>& out = per_thread_[t];
+    out.clear();
+    pairs_of(positions, n * t / nt, n * (t + 1) / nt, nx, out);
+  }
+  for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].begin(), per_thread_[t].end());
+}
+
+void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first, std::size_t last,
+                          int nx, std::vector<CandidatePair>& out) const {
   const double reach2 = reach_ * reach_;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < last; ++i) {
+    if (cell_of_[i] >= ncells_) continue;
     const int cx = static_cast<int>(cell_of_[i] / ny_);
     const int cy = static_cast<int>(cell_of_[i] % ny_);
     // neighbouring rows in y, each once even when the grid has fewer than three rows
@@ -52,7 +85,7 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
       const int r = ((cy + dy) % ny_ + ny_) % ny_;
       if (std::find(rows, rows + nrows, r) == rows + nrows) rows[nrows++] = r;
     }
-    scratch_.clear();
+    const std::size_t begin = out.size();
     for (int dx = -1; dx <= 1; ++dx) {
       const int x = cx + dx;
       if (x < 0 || x >= nx) continue;
@@ -66,13 +99,12 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
           const double shift = -width_ * std::round(d.y() / width_);
           const double dy = d.y() + shift;
           if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
-            scratch_.push_back({static_cast<std::uint32_t>(i), j, shift});
+            out.push_back({static_cast<std::uint32_t>(i), j, shift});
         }
       }
     }
-    std::sort(scratch_.begin(), scratch_.end(),
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end(),
               [](const CandidatePair& p, const CandidatePair& q) { return p.b < q.b; });
-    pairs.insert(pairs.end(), scratch_.begin(), scratch_.end());
   }
 }
 

@@ -28,11 +28,17 @@ class BroadPhase {
   double reach() const { return reach_; }
 
  private:
+  // pairs (i, j > i) of the slots first..last-1, sorted by j for each i
+  void pairs_of(const std::vector<Vec3>& positions, std::size_t first, std::size_t last, int nx,
+                std::vector<CandidatePair>& out) const;
+
   double reach_, width_;
   int ny_ = 1;
   double cell_y_ = 0.0;
+  double cell_x_ = 0.0;
+  std::size_t ncells_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
-  std::vector<CandidatePair> scratch_;
+  std::vector<std::vector<CandidatePair>> per_thread_;
 };
 
 // y wrapped into [0, width)

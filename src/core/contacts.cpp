@@ -139,7 +139,10 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
         stats_.worst_b = id_b;
       }
     }
-    if (c.geometry.cores_intersect) ++stats_.interpenetrations;
+    if (c.geometry.cores_intersect && stats_.interpenetrations++ == 0) {
+      stats_.cut_a = id_a;
+      stats_.cut_b = id_b;
+    }
     ++stats_.contacts;
     next_history_.push_back(rec);
   }

@@ -7,9 +7,10 @@ namespace pancake {
 namespace {
 
 // Euler's equations, body frame: I dw/dt = T - w x (I w)
-Vec3 angular_acceleration(const Vec3& w, const Vec3& torque, const Vec3& inertia) {
+inline Vec3 angular_acceleration(const Vec3& w, const Vec3& torque, const Vec3& inertia,
+                                 const Vec3& inverse_inertia) {
   const Vec3 iw = inertia.cwiseProduct(w);
-  return (torque - w.cross(iw)).cwiseQuotient(inertia);
+  return (torque - w.cross(iw)).cwiseProduct(inverse_inertia);
 }
 
 Quat axis_angle(const Vec3& axis_unit, double angle) {
@@ -40,7 +41,10 @@ Quat free_symmetric_rotation(const Quat& q, const Vec3& angular_momentum, const 
 
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h) {
   const double inv_m = 1.0 / mass.translational_mass;
+  const Vec3 inverse_inertia = mass.inertia.cwiseInverse();
   const std::size_t n = floes.size();
+  // each floe on its own: any thread count gives the same bits
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes.fixed[i]) continue;
     floes.velocity[i] += (h * inv_m) * floes.force[i];
@@ -50,8 +54,8 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
       // predictor-corrector on Euler's equations over the half step (body frame)
       const Vec3 w = q.conjugate() * floes.angular_velocity[i];
       const Vec3 t = q.conjugate() * floes.torque[i];
-      const Vec3 w_pred = w + h * angular_acceleration(w, t, mass.inertia);
-      const Vec3 w_new = w + h * angular_acceleration(0.5 * (w + w_pred), t, mass.inertia);
+      const Vec3 w_pred = w + h * angular_acceleration(w, t, mass.inertia, inverse_inertia);
+      const Vec3 w_new = w + h * angular_acceleration(0.5 * (w + w_pred), t, mass.inertia, inverse_inertia);
       floes.angular_velocity[i] = q * w_new;
     } else {
       // world angular momentum takes the torque impulse
@@ -64,6 +68,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 
 void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes.fixed[i]) continue;
     floes.position[i] += dt * floes.velocity[i];

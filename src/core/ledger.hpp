@@ -21,6 +21,13 @@ struct EnergyLedger {
 
   double initial_total = 0.0;  // kinetic + potential + elastic at the start
 
+  // W, the dashpots' power at the end of the last step. A force evaluated at the end of a step
+  // acts through the half kick that closes this step and the one that opens the next, so its
+  // loss is booked half now and half with the next step; booked whole at once, a contact's
+  // first step would show a loss that the kinetic energy has not yet seen (several % of a
+  // damped collision's energy, taken back by its end)
+  double last_damping_power = 0.0;
+
   double total() const { return kinetic + potential + elastic; }
   // balance error, absolute (J)
   double imbalance() const {

@@ -456,6 +456,14 @@ double single_point_share(double angle, double face_angle) {
   return s * s * (3.0 - 2.0 * s);
 }
 
+// the same from the cosine of the angle off face to face, with the trigonometry only where the
+// two hand over (cos(face/2) = sqrt((1 + cos face)/2))
+double single_point_share_cos(double cos_off, double parallel_cos) {
+  if (cos_off >= std::sqrt(0.5 * (1.0 + parallel_cos))) return 0.0;
+  if (cos_off <= parallel_cos) return 1.0;
+  return single_point_share(std::acos(cos_off), std::acos(parallel_cos));
+}
+
 }  // namespace
 
 Vec3 point_disk_closest(const Vec3& p, const CoreDisk& d) {
@@ -589,10 +597,9 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   // between half the face angle and the face angle the manifold hands over to the single point
   const double overlap = reach - cp.distance;
   const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, 1.0};
-  const double face_angle = std::acos(std::clamp(parallel_cos, -1.0, 1.0));
-  const double off_face = std::max(std::acos(std::min(1.0, std::abs(cos_ab))),
-                                   std::acos(std::clamp(mean.dot(n), -1.0, 1.0)));
-  const double share = single_point_share(off_face, face_angle);
+  // off by the larger of the two angles: between the axes, and between the mean axis and n
+  const double cos_off = std::min(std::min(1.0, std::abs(cos_ab)), std::clamp(mean.dot(n), -1.0, 1.0));
+  const double share = single_point_share_cos(cos_off, std::clamp(parallel_cos, -1.0, 1.0));
   if (share < 1.0 && face_manifold(a, r2a, b, r2b, mean, mean, 1.0 - share, g)) {
     if (share > 0.0) g.points[g.count++] = {single.point, single.normal, single.overlap, share};
     return g;
@@ -613,8 +620,7 @@ ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane
   const double overlap = r2a - cp.distance;
   const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, 1.0};
 
-  const double face_angle = std::acos(std::clamp(parallel_cos, -1.0, 1.0));
-  const double share = single_point_share(std::acos(std::min(1.0, std::abs(a.axis.x()))), face_angle);
+  const double share = single_point_share_cos(std::min(1.0, std::abs(a.axis.x())), std::clamp(parallel_cos, -1.0, 1.0));
   if (a.r1 > 0.0 && share < 1.0) {
     // nearly flat against the wall: the pressed part of the face (where r2 reaches past the
     // wall), world z fixing the face's frame, carried by four points as in face_manifold

@@ -30,6 +30,9 @@ struct RunConfig {
   std::optional<double> dt;             // s; absent: chosen from the contact period
   int threads = 0;                      // 0: all cores
   RotationScheme rotation = RotationScheme::walton_braun;
+  // energy created from nowhere, relative to the energy that has flowed, past which the run
+  // stops as a numerical failure (exit 3)
+  double energy_tolerance = 0.05;
 };
 
 struct DomainConfig {

@@ -31,6 +31,10 @@ struct FloeArrays {
   void reserve(std::size_t n);
 };
 
+// below this many floes a per-floe loop runs on one thread: starting threads would cost more
+// than the loop (results never depend on it: each floe is computed on its own)
+inline constexpr std::size_t parallel_min_floes = 256;
+
 // axis (body z) of a floe in the world frame
 inline Vec3 floe_axis(const Quat& q) { return q * Vec3::UnitZ(); }
 

@@ -194,6 +194,7 @@ void World::predict_velocities() {
   predicted_angular_velocity_.resize(n);
   const double h = 0.5 * dt_.chosen;
   const double inv_m = 1.0 / mass_.translational_mass;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes_.fixed[i]) {
       predicted_velocity_[i].setZero();
@@ -264,7 +265,8 @@ void World::update_ledger() {
     ledger_.elastic = s.elastic_energy;
     // each force evaluation stands for the span [t - dt/2, t + dt/2] (as in the kicks)
     const ContactStage::Dissipation d = contacts_->dissipation(floes_, dt);
-    ledger_.dissipated_normal += dt * d.normal;
+    ledger_.dissipated_normal += 0.5 * dt * (ledger_.last_damping_power + d.normal);
+    ledger_.last_damping_power = d.normal;
     ledger_.dissipated_friction += d.friction;
     ledger_.dissipated_friction += s.friction_loss;
     ledger_.flowed += dt * s.abs_power;

@@ -102,14 +102,15 @@ class Reader {
 
 void put_ledger(Writer& w, const EnergyLedger& l) {
   for (double v : {l.kinetic, l.potential, l.elastic, l.work_buoyancy, l.work_drag, l.work_boundary,
-                   l.dissipated_normal, l.dissipated_friction, l.flowed, l.initial_total})
+                   l.dissipated_normal, l.dissipated_friction, l.flowed, l.initial_total, l.last_damping_power})
     w.f64(v);
 }
 
 EnergyLedger get_ledger(Reader& r) {
   EnergyLedger l;
   for (double* v : {&l.kinetic, &l.potential, &l.elastic, &l.work_buoyancy, &l.work_drag, &l.work_boundary,
-                    &l.dissipated_normal, &l.dissipated_friction, &l.flowed, &l.initial_total})
+                    &l.dissipated_normal, &l.dissipated_friction, &l.flowed, &l.initial_total,
+                    &l.last_damping_power})
     *v = r.f64();
   return l;
 }

@@ -655,6 +655,21 @@ TEST(RunDeterminism, EveryEffectOnSameBytesForOneAndTwoThreads) {
   EXPECT_EQ(a.final_snapshot, b.final_snapshot) << "final snapshot differs between --threads 1 and 2";
 }
 
+TEST(RunDeterminism, ShortenedPaperSceneSameBytesForOneAndTwoThreads) {
+  // scenes/paper/short-H3.5.toml (557 floes: past the size at which the per-floe loops and the
+  // broad phase split over threads) with inflow, barrier and every effect, for 3 s
+  TempDir dir("pancake-run-determinism-paper");
+  const std::string scene = std::string(PANCAKE_SCENES) + "/paper/short-H3.5.toml";
+  const std::string args = "-q --set run.duration=3 --set output.snapshot_interval=1 --threads ";
+  ASSERT_EQ(run_scene(scene, dir / "a", args + "1").exit_code, 0);
+  ASSERT_EQ(run_scene(scene, dir / "b", args + "2").exit_code, 0);
+  const RunFiles a = run_files(dir / "a"), b = run_files(dir / "b");
+  ASSERT_GT(lines_of(a.final_snapshot).size(), 500u);
+  EXPECT_EQ(a.series, b.series) << "series.csv differs between --threads 1 and --threads 2";
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.final_snapshot, b.final_snapshot) << "final snapshot differs between --threads 1 and 2";
+}
+
 TEST(RunDeterminism, SeedIsTheOnlySourceOfRandomness) {
   // a random layer: the same seed gives the same floes, another seed other floes
   TempDir dir("pancake-run-seed");

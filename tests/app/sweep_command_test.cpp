@@ -1,7 +1,10 @@
 // pancake sweep: one run per value, in parallel processes, each in DIR/KEY=VALUE.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -12,6 +15,7 @@ using pancake::testing::run_pancake;
 using pancake::testing::shell_quote;
 using pancake::testing::TempDir;
 using pancake::testing::test_scene;
+using pancake::testing::split;
 
 namespace {
 
@@ -45,6 +49,51 @@ TEST(SweepCommand, MalformedVaryIsBadInput) {
   const auto r = run_pancake("sweep " + shell_quote(test_scene("two_floes.toml")) + " --vary contact.restitution -o " +
                              shell_quote(dir / "s"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+// mean of barrier_force over rows with t in [from, to]
+double mean_barrier_force(const fs::path& run, double from, double to) {
+  const std::string text = read_file(run / "series.csv");
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
+    next = text.find('\n', at);
+    if (next == std::string::npos) next = text.size();
+    if (next > at) lines.push_back(text.substr(at, next - at));
+  }
+  const auto header = split(lines.at(0));
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto cells = split(lines[i]);
+    const double t = std::stod(cells.at(col("t")));
+    if (t < from || t > to) continue;
+    sum += std::stod(cells.at(col("barrier_force")));
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+// The paper's result in small (SPEC §6): on the shortened paper scene (100 m domain) the late
+// mean force on the barrier grows with the wave height, and strongly: the drift that carries
+// the floes to the barrier goes as the wave slope squared (Stokes, a^2 k omega), so each metre
+// of H adds more than the last. Measured here (80 s, mean over 40-80 s): about 0, 230 and
+// 1500 N for H = 3, 4, 5 m; the test asks for the order and for growth faster than linear.
+TEST(SweepCommand, ShortenedPaperSweepLateForceGrowsWithWaveHeight) {
+  TempDir dir("pancake-sweep-paper");
+  const std::string scene = std::string(PANCAKE_SCENES) + "/paper/short-H3.5.toml";
+  const auto r = run_pancake("sweep " + shell_quote(scene) +
+                             " --vary waves.height=3,4,5 --set run.duration=80 --set output.snapshot_interval=0"
+                             " --set output.checkpoint_interval=0 -j 2 -o " + shell_quote(dir / "s"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double f3 = mean_barrier_force(dir / "s" / "waves.height=3", 40.0, 80.0);
+  const double f4 = mean_barrier_force(dir / "s" / "waves.height=4", 40.0, 80.0);
+  const double f5 = mean_barrier_force(dir / "s" / "waves.height=5", 40.0, 80.0);
+  EXPECT_LT(f3, f4) << "H = 3 m: " << f3 << " N, H = 4 m: " << f4 << " N";
+  EXPECT_LT(f4, f5) << "H = 4 m: " << f4 << " N, H = 5 m: " << f5 << " N";
+  EXPECT_GT(f5 - f4, f4 - f3) << "the force grows no faster than linearly: " << f3 << ", " << f4 << ", " << f5 << " N";
 }
 
 }  // namespace

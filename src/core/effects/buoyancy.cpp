@@ -292,8 +292,9 @@ std::unique_ptr<BuoyancyEvaluator> make_buoyancy_evaluator(const WaterConfig& wa
 ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec3& centre,
                                    const Quat& orientation, const Wave& wave, double t,
                                    double water_density, double g) {
-  const double eta = wave.elevation(centre.x(), t);
-  const double slope = wave.slope(centre.x(), t);
+  const Wave::Sample surface = wave.sample(centre.x(), t);
+  const double eta = surface.elevation;
+  const double slope = surface.slope;
   const Vec3 normal = Vec3(-slope, 0.0, 1.0).normalized();
   const double h = (centre.z() - eta) * normal.z();
 
@@ -474,6 +475,7 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
   const std::size_t n = floes.size();
   force_.assign(n, Vec3::Zero());
   moment_.assign(n, Vec3::Zero());
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes.fixed[i]) continue;
     const ForceMoment fm =

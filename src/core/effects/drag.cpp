@@ -32,6 +32,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   const double half_rho = 0.5 * density_;
   const double k_inplane = half_rho * drag_.rotation_inplane * inplane_face_moment(radius);
   const double k_normal = half_rho * drag_.rotation_normal * normal_face_moment(radius);
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     // a floe with another pressed under it is inside a pile, shielded from the water
     if (floes.fixed[i] || (*ctx.covered)[i]) continue;
@@ -40,9 +41,10 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
     const Vec3 axis = floe_axis(q);
     // partly under water: the floe's lowest point below the surface at its x
     const double lowest = x.z() - r1 * std::sqrt(std::max(0.0, 1.0 - axis.z() * axis.z())) - r2;
-    if (!(lowest < wave_.elevation(x.x(), ctx.time))) continue;
+    const Wave::Sample surface = wave_.sample(x.x(), ctx.time);
+    if (!(lowest < surface.elevation)) continue;
 
-    const Vec3 rel = (*ctx.velocity)[i] - wave_.velocity(x.x(), ctx.time);
+    const Vec3 rel = (*ctx.velocity)[i] - surface.velocity;
     const Vec3 vn = rel.dot(axis) * axis;
     const Vec3 vt = rel - vn;
     const Vec3 f = -half_rho * shape_.face_area * (drag_.normal * vn.norm() * vn + drag_.tangential * vt.norm() * vt);

@@ -29,6 +29,20 @@ struct Wave {
     const double p = phase(x, t);
     return {a * std::cos(p), 0.0, a * std::sin(p)};
   }
+
+  // all of the above at one point, from one sine and cosine (the hot loops want several)
+  struct Sample {
+    double elevation;  // m
+    double slope;      // d eta / dx
+    Vec3 velocity;     // m/s
+  };
+  Sample sample(double x, double t) const {
+    const double kk = k(), w = std::sqrt(g * kk);
+    const double p = kk * x - w * t;
+    const double c = std::cos(p), s = std::sin(p);
+    const double a = 0.5 * height * w;
+    return {0.5 * height * c, -0.5 * height * kk * s, Vec3(a * c, 0.0, a * s)};
+  }
 };
 
 }  // namespace pancake

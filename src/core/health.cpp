@@ -1,0 +1,83 @@
+#include "core/health.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/world.hpp"
+
+namespace pancake {
+
+std::string NumericalProblem::describe() const {
+  char when[96];
+  std::snprintf(when, sizeof when, " at step %llu, t = %.6f s", static_cast<unsigned long long>(step), time);
+  std::string s = what;
+  s += when;
+  if (!floes.empty() || barrier) {
+    s += floes.size() + (barrier ? 1 : 0) > 1 ? " (between " : " (";
+    for (std::size_t i = 0; i < floes.size(); ++i) {
+      if (i > 0) s += " and ";
+      s += "floe ";
+      s += std::to_string(floes[i]);
+    }
+    if (barrier) s += floes.empty() ? "the barrier" : " and the barrier";
+    s += ')';
+  }
+  return s;
+}
+
+double energy_check_floor(const World& world) {
+  const double g = world.scene().gravity ? world.scene().gravity->g : 9.81;
+  return world.mass().mass * g * world.scene().floes.thickness;
+}
+
+std::optional<NumericalProblem> check_health(const World& world, bool check_energy) {
+  NumericalProblem p;
+  p.step = world.steps();
+  p.time = world.time();
+
+  // a NaN or an infinity anywhere in the state
+  const FloeArrays& f = world.floes();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
+        f.orientation[i].coeffs().allFinite())
+      continue;
+    p.what = "the state is not finite (NaN or infinity)";
+    p.floes = {f.id[i]};
+    return p;
+  }
+
+  // the core disks themselves overlap: the contact spring (reach = thickness) was overrun
+  if (const ContactStepStats* c = world.contact_stats(); c && c->interpenetrations > 0) {
+    p.what = "core disks cut each other";
+    p.floes = {c->cut_a};
+    if (c->cut_b == barrier_id) {
+      p.what = "a floe's core disk crossed the barrier";
+      p.barrier = true;
+    } else {
+      p.floes.push_back(c->cut_b);
+    }
+    return p;
+  }
+
+  // energy from nowhere: the balance gained more than the tolerance of what has flowed
+  if (!check_energy) return std::nullopt;
+  const EnergyLedger& e = world.ledger();
+  const double scale = std::max(e.flowed, energy_check_floor(world));
+  if (!std::isfinite(e.imbalance()) || e.imbalance() > world.scene().run.energy_tolerance * scale) {
+    char numbers[160];
+    std::snprintf(numbers, sizeof numbers, "%.4g J gained, %.3g of the %.4g J", e.imbalance(), e.imbalance() / scale,
+                  scale);
+    p.what = "energy appeared from nowhere (";
+    p.what += numbers;
+    p.what += e.flowed >= scale ? " that has flowed" : " of one floe's weight times its thickness (more than has flowed)";
+    p.what += "; run.energy_tolerance = ";
+    std::snprintf(numbers, sizeof numbers, "%g", world.scene().run.energy_tolerance);
+    p.what += numbers;
+    p.what += ')';
+    return p;
+  }
+  return std::nullopt;
+}
+
+}  // namespace pancake
