@@ -65,6 +65,7 @@ file(GLOB_RECURSE PANCAKE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp
   ${CMAKE_SOURCE_DIR}/src/render/*.cpp
   ${CMAKE_SOURCE_DIR}/src/plot/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/study/*.cpp
   ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 list(FILTER PANCAKE_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
 

@@ -14,7 +14,7 @@ set(PANCAKE_TEST_DEFS
   PANCAKE_BINARY="$<TARGET_FILE:pancake>"
   PANCAKE_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
   PANCAKE_SCENES="${CMAKE_SOURCE_DIR}/scenes")
-foreach(stage core scene io render plot app)
+foreach(stage core scene io render plot app study)
   file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cpp)
   if(_sources)
     add_executable(pancake_${stage}_tests ${_sources} test_support.cpp)

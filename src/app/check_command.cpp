@@ -120,8 +120,8 @@ CommandAction add_check_command(CLI::App& cli) {
       std::printf("  damping ratio             %.6g (calibrated for restitution %g without tension)\n", zeta,
                   scene.contact->restitution);
       std::printf("  contact period            %.6g s (head-on floe pair)\n", dt.contact_period);
-      std::printf("  stability limit           %.6g s\n", dt.critical);
     }
+    if (dt.critical > 0.0) std::printf("\nstability limit             %.6g s (set by %s)\n", dt.critical, dt.limited_by);
     if (scene.water) print_buoyancy_report(scene, shape);
     std::printf("\ntime step                   %.6g s (%s)\n", dt.chosen,
                 dt.automatic ? (scene.contact ? "automatic: 1/50 of the contact period" : "automatic")

@@ -20,7 +20,4 @@ CommandAction add_sweep_command(CLI::App& cli);
 CommandAction add_study_command(CLI::App& cli);
 CommandAction add_diff_command(CLI::App& cli);
 
-// for a command whose engine part is not built yet: says so on stderr, exits 1
-int not_available_yet(const char* command, const char* what_is_missing);
-
 }  // namespace pancake::app

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "core/errors.hpp"
 #include "plot/force_plot.hpp"
 
 namespace pancake::app {
@@ -29,8 +30,14 @@ CommandAction add_plot_command(CLI::App& cli) {
   return [opt] {
     std::vector<ForceSeries> series;
     for (const auto& dir : opt->runs) {
-      ForceSeries s = read_force_series(dir);
-      s.force = smooth(s.t, s.force, opt->smooth);
+      ForceSeries s = smoothed(read_force_series(dir), opt->smooth);
+      if (s.t.empty()) {
+        std::string msg = dir;
+        msg += ": the run is shorter than the --smooth window (";
+        msg += std::to_string(opt->smooth);
+        msg += " s)";
+        throw InputError(msg);
+      }
       series.push_back(std::move(s));
     }
     plot_barrier_force(series, opt->output, opt->title);

@@ -459,6 +459,7 @@ double single_point_share(double angle, double face_angle) {
 // the same from the cosine of the angle off face to face, with the trigonometry only where the
 // two hand over (cos(face/2) = sqrt((1 + cos face)/2))
 double single_point_share_cos(double cos_off, double parallel_cos) {
+  if (parallel_cos >= 1.0) return 1.0;  // no face angle: always the single point
   if (cos_off >= std::sqrt(0.5 * (1.0 + parallel_cos))) return 0.0;
   if (cos_off <= parallel_cos) return 1.0;
   return single_point_share(std::acos(cos_off), std::acos(parallel_cos));

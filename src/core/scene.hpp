@@ -65,12 +65,15 @@ struct ContactConfig {
   double restitution = 0.25;      // in (0, 1]
   double friction = 0.35;         // >= 0
   double tangential_ratio = 0.6;  // k_te / k_ne, >= 0
+  // degrees between floe axes up to which a face-to-face pair gets the face manifold (handing
+  // over to the single closest point from half this angle on), in [0, 45]; 0: single point
+  double face_angle = 8.0;
 };
 
 struct WaterConfig {
   double density = 1010.0;  // kg/m^3, > floes.density
   BuoyancyMethod buoyancy = BuoyancyMethod::table;
-  std::array<int, 2> table_resolution{64, 64};  // (centre distance, tilt), each >= 2
+  std::array<int, 2> table_resolution{128, 128};  // (centre distance, tilt), each >= 2; the accuracy study's choice
 };
 
 struct WavesConfig {

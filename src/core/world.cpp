@@ -1,6 +1,7 @@
 #include "core/world.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "core/effects/buoyancy.hpp"
@@ -59,15 +60,34 @@ TimeStepInfo time_step_for(const Scene& scene, const FloeShape& shape, const Mas
     const double c = law.viscosity(m_pair);
     const double zeta = c * std::sqrt(w / k) / 2.0;
     info.critical = 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+    info.limited_by = "the contact stiffness and damping";
+  }
+  if (scene.water) {
+    // the hydrostatic springs of a floating floe: heave, k = rho_w g A over the waterplane
+    // (pi R^2) against the mass with added mass, and pitch, k = rho_w g pi R^4 / 4 (the
+    // waterplane's second moment) against Ixx; central differences are stable for dt < 2/omega
+    const double r = shape.outer_radius();
+    const double g = scene.gravity ? scene.gravity->g : 9.81;
+    const double rho_g = scene.water->density * g;
+    const double omega_heave = std::sqrt(rho_g * std::numbers::pi * r * r / mass.translational_mass);
+    const double omega_pitch = std::sqrt(rho_g * std::numbers::pi * r * r * r * r / 4.0 / mass.inertia.x());
+    const double water_critical = 2.0 / std::max(omega_heave, omega_pitch);
+    if (!(info.critical > 0.0) || water_critical < info.critical) {
+      info.critical = water_critical;
+      info.limited_by = "the buoyancy (heave and pitch on the hydrostatic spring)";
+    }
   }
   if (scene.run.dt) {
     info.automatic = false;
     info.chosen = *scene.run.dt;
     if (info.critical > 0.0 && info.chosen >= info.critical) {
       std::ostringstream msg;
-      msg << "run.dt: " << info.chosen << " s is past the stability limit " << info.critical
-          << " s of the contact stiffness and damping (contact period " << info.contact_period
-          << " s); use a smaller dt or leave it out to choose " << info.contact_period * auto_dt_fraction
+      msg << "run.dt: " << info.chosen << " s is past the stability limit " << info.critical << " s of "
+          << info.limited_by;
+      if (info.contact_period > 0.0) msg << " (contact period " << info.contact_period << " s)";
+      msg << "; use a smaller dt or leave it out to choose "
+          << (info.contact_period > 0.0 ? info.contact_period * auto_dt_fraction
+                                        : std::min(0.01, scene.output.series_interval / 10.0))
           << " s";
       throw InputError(msg.str());
     }
@@ -78,6 +98,11 @@ TimeStepInfo time_step_for(const Scene& scene, const FloeShape& shape, const Mas
     info.chosen = std::min(0.01, scene.output.series_interval / 10.0);
   }
   return info;
+}
+
+double face_parallel_cos_for(double face_angle_degrees) {
+  // 0: no face angle, every contact a single point (a cosine no |cos| reaches)
+  return face_angle_degrees > 0.0 ? std::cos(face_angle_degrees * std::numbers::pi / 180.0) : 2.0;
 }
 
 World::World(const Scene& scene)
@@ -102,7 +127,7 @@ World::World(const Scene& scene)
     std::optional<double> barrier;
     if (scene.barrier) barrier = scene.barrier->position;
     contacts_ = std::make_unique<ContactStage>(contact_law_for(*scene.contact), shape_, mass_,
-                                               scene.domain.width, barrier, face_parallel_cos);
+                                               scene.domain.width, barrier, face_parallel_cos_for(scene.contact->face_angle));
   }
   // the water's effects feel gravity's g (or the standard one when the scene has none)
   const double g = scene.gravity ? scene.gravity->g : 9.81;

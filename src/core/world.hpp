@@ -35,6 +35,7 @@ struct TimeStepInfo {
   double critical = 0.0;        // s, stability limit of the explicit scheme
   double chosen = 0.0;          // s, the step that will be used
   bool automatic = true;        // chosen from the contact period (no run.dt)
+  const char* limited_by = "";  // what sets the stability limit, in words
 };
 
 // contact period, stability limit and the step a scene will run with; throws InputError for
@@ -44,7 +45,10 @@ MassModel mass_model_for(const Scene& scene, const FloeShape& shape);
 
 // fraction of the contact period used as the automatic step
 inline constexpr double auto_dt_fraction = 1.0 / 50.0;
-// |cos| of the angle between floe axes above which faces count as parallel (8 degrees)
+// |cos| of the angle between floe axes above which faces count as parallel, for
+// contact.face_angle in degrees (0: never, 2.0 is returned)
+double face_parallel_cos_for(double face_angle_degrees);
+// the default, 8 degrees
 inline constexpr double face_parallel_cos = 0.990268068741570;
 
 class World {

@@ -103,6 +103,21 @@ std::vector<double> smooth(const std::vector<double>& t, const std::vector<doubl
   return out;
 }
 
+ForceSeries smoothed(const ForceSeries& series, double seconds) {
+  if (!(seconds > 0.0) || series.t.size() < 2) return series;
+  const std::vector<double> all = smooth(series.t, series.force, seconds);
+  ForceSeries out = series;
+  out.t.clear();
+  out.force.clear();
+  const double half = 0.5 * seconds, slack = 1e-9 * seconds;
+  for (std::size_t i = 0; i < series.t.size(); ++i) {
+    if (series.t[i] - half < series.t.front() - slack || series.t[i] + half > series.t.back() + slack) continue;
+    out.t.push_back(series.t[i]);
+    out.force.push_back(all[i]);
+  }
+  return out;
+}
+
 namespace {
 
 // the axes, the curves and the legend on the current PLplot stream, after plinit: the one

@@ -22,6 +22,12 @@ ForceSeries read_force_series(const std::filesystem::path& run_dir);
 // centred moving average over a window of `seconds` (0: unchanged)
 std::vector<double> smooth(const std::vector<double>& t, const std::vector<double>& y, double seconds);
 
+// the series smoothed over `seconds` and kept only where the whole window lies inside the run
+// (the first and last half window are dropped): near the ends a centred window would average
+// over fewer samples and bend the curve, e.g. pull it to the floor between the last force
+// peaks of a wave-driven pile
+ForceSeries smoothed(const ForceSeries& series, double seconds);
+
 // the axes' extent: time 0..t_max, force 0..f_max (kN); from the runs when not given
 struct ForcePlotRange {
   double t_max = 0.0;     // s; 0: the last time of the runs

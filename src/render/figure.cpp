@@ -98,10 +98,10 @@ Image make_fig2(GlContext& context, const Scene& scene, const std::vector<Snapsh
     std::snprintf(label, sizeof label, "t = %.1f s", picked[std::size_t(k)].t);
     const std::string letter(1, char('a' + k));
     const int big = 2 * s, pad = 2 * s;
-    const int w = text_width(letter, big) + 3 * s + text_width(label, s) + 2 * pad;
+    const int w = text_width(letter, big) + 8 * s + text_width(label, s) + 2 * pad;
     fill_rect(panel, 4 * s, 4 * s, w, text_height(big) + 2 * pad, {255, 255, 255}, 0.7);
     draw_text(panel, 4 * s + pad, 4 * s + pad, letter, big, {0, 0, 0});
-    draw_text(panel, 4 * s + pad + text_width(letter, big) + 3 * s, 4 * s + pad + text_height(big) - text_height(s),
+    draw_text(panel, 4 * s + pad + text_width(letter, big) + 8 * s, 4 * s + pad + text_height(big) - text_height(s),
               label, s, {20, 20, 20});
     blit(out, panel, gap + (k % 2) * (options.panel_width + gap), gap + (k / 2) * (options.panel_height + gap));
   }

@@ -160,6 +160,7 @@ constexpr Interval kRestitution{.lo = 0, .hi = 1, .lo_open = true};
 constexpr Interval kConcentration{.lo = 0, .hi = kMaxConcentration, .lo_open = true};
 constexpr Interval kFieldOfView{.lo = 0, .hi = 180, .lo_open = true, .hi_open = true};
 constexpr Interval kTableResolution{.lo = 2};
+constexpr Interval kFaceAngle{.lo = 0, .hi = 45};
 
 void check_range(double value, const toml::node& node, std::string_view key, const Interval& range) {
   if (!range.contains(value))
@@ -412,7 +413,8 @@ const std::vector<TableSchema>& schema() {
                   {field("stiffness", &ContactConfig::stiffness, kPositive),
                    field("restitution", &ContactConfig::restitution, kRestitution),
                    field("friction", &ContactConfig::friction, kNonNegative),
-                   field("tangential_ratio", &ContactConfig::tangential_ratio, kNonNegative)}),
+                   field("tangential_ratio", &ContactConfig::tangential_ratio, kNonNegative),
+                   field("face_angle", &ContactConfig::face_angle, kFaceAngle)}),
       scene_table("water", &Scene::water,
                   {field("density", &WaterConfig::density, kPositive),
                    field("buoyancy", &WaterConfig::buoyancy),

@@ -113,18 +113,18 @@ TEST(Cli, MissingRequiredArgumentIsBadInput) {
   EXPECT_TRUE(contains(r.output, "output")) << r.output;
 }
 
-// ---- commands not built yet: exit 1, say so, write nothing ----
+// ---- commands pointed at bad input: exit 2, say what is wrong, write nothing ----
 
-struct NotBuiltCase {
+struct CommandCase {
   std::string name;
   // arguments with {D} standing for a fresh temporary folder
   std::string args;
 };
 
-void PrintTo(const NotBuiltCase& c, std::ostream* os) { *os << "pancake " << c.args; }
+void PrintTo(const CommandCase& c, std::ostream* os) { *os << "pancake " << c.args; }
 
 // the case's arguments with {D} the folder and {S} a valid scene
-std::string not_built_args(const NotBuiltCase& c, const fs::path& dir) {
+std::string command_args(const CommandCase& c, const fs::path& dir) {
   std::string args = c.args;
   replace_all(args, "{D}", shell_quote(dir));
   replace_all(args, "{S}", shell_quote(test_scene("two_floes.toml")));
@@ -132,37 +132,37 @@ std::string not_built_args(const NotBuiltCase& c, const fs::path& dir) {
 }
 
 // a finished-looking run folder and two images for the commands to be pointed at
-void not_built_fixture(const TempDir& dir) {
+void bad_input_fixture(const TempDir& dir) {
   write_file(dir / "run" / "run.json", "{}\n");
   write_file(dir / "a.png", "not really a png");
   write_file(dir / "b.png", "not really a png either");
 }
 
-class NotBuiltYet : public ::testing::TestWithParam<NotBuiltCase> {};
+class BadInput : public ::testing::TestWithParam<CommandCase> {};
 
-TEST_P(NotBuiltYet, ExitsOneSaysSoAndWritesNothing) {
-  TempDir dir("pancake-cli-notbuilt");
-  not_built_fixture(dir);
+TEST_P(BadInput, BadInputExitsTwoAndWritesNothing) {
+  TempDir dir("pancake-cli-badinput");
+  bad_input_fixture(dir);
   const auto before = tree(dir.path());
-  const std::string args = not_built_args(GetParam(), dir.path());
+  const std::string args = command_args(GetParam(), dir.path());
 
   const CommandResult r = run_pancake(args);
   EXPECT_LT(r.exit_code, 128)
       << "pancake " << args << " crashed (signal " << r.exit_code - 128 << "). Likely cause (seen before): "
       << "src/app/" << GetParam().name << "_command.cpp returns an action that does not own `opt`, so the "
       << "options struct CLI11 writes into is freed before parsing (use after free); `return [opt] { ... };`.";
-  EXPECT_EQ(r.exit_code, 1) << "pancake " << args << "\n" << r.output;
-  EXPECT_TRUE(contains(r.output, "not available yet")) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << "pancake " << args << "\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "error")) << r.output;
   EXPECT_EQ(tree(dir.path()), before) << "pancake " << args << " wrote something";
 }
 
-const auto kNotBuiltCases = ::testing::Values(
-    NotBuiltCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
-    NotBuiltCase{"study", "study accuracy -o {D}/study"},
-    NotBuiltCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"});
-std::string not_built_name(const ::testing::TestParamInfo<NotBuiltCase>& info) { return info.param.name; }
+// a run folder without snapshots, files that are not PNGs, an output that is a file
+const auto kCommandCases = ::testing::Values(CommandCase{"figure", "figure fig2 {D}/run -o {D}/fig2.png"},
+                                              CommandCase{"diff", "diff {D}/a.png {D}/b.png --out {D}/diff.png"},
+                                              CommandCase{"study", "study accuracy -o {D}/a.png"});
+std::string command_case_name(const ::testing::TestParamInfo<CommandCase>& info) { return info.param.name; }
 
-INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYet, kNotBuiltCases, not_built_name);
+INSTANTIATE_TEST_SUITE_P(Commands, BadInput, kCommandCases, command_case_name);
 
 // why valgrind cannot check the binary here ("" when it can): not installed, or unable to
 // run it at all (libavcodec pulls in libhwy, whose start-up uses instructions some valgrind
@@ -180,13 +180,13 @@ std::string valgrind_unusable() {
 }
 
 // the same under valgrind, which sees a use after free whether or not it happens to crash
-class NotBuiltYetMemcheck : public ::testing::TestWithParam<NotBuiltCase> {};
+class BadInputMemcheck : public ::testing::TestWithParam<CommandCase> {};
 
-TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
+TEST_P(BadInputMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
   if (const std::string why = valgrind_unusable(); !why.empty()) GTEST_SKIP() << why;
   TempDir dir("pancake-cli-memcheck");
-  not_built_fixture(dir);
-  const std::string args = not_built_args(GetParam(), dir.path());
+  bad_input_fixture(dir);
+  const std::string args = command_args(GetParam(), dir.path());
   const CommandResult r = pancake::testing::run_command(
       "valgrind -q --error-exitcode=99 '" + std::string(PANCAKE_BINARY) + "' " + args + " </dev/null");
   EXPECT_NE(r.exit_code, 99)
@@ -196,11 +196,11 @@ TEST_P(NotBuiltYetMemcheck, ParsesItsOptionsWithoutMemoryErrors) {
       << "`return [opt] { ... };`\n"
       << r.output.substr(0, 600);
   if (r.exit_code != 99) {
-    EXPECT_EQ(r.exit_code, 1) << r.output.substr(0, 600);
+    EXPECT_EQ(r.exit_code, 2) << r.output.substr(0, 600);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Commands, NotBuiltYetMemcheck, kNotBuiltCases, not_built_name);
+INSTANTIATE_TEST_SUITE_P(Commands, BadInputMemcheck, kCommandCases, command_case_name);
 
 TEST(CheckMemcheck, ValidSceneWithOverridesHasNoMemoryErrors) {
   if (const std::string why = valgrind_unusable(); !why.empty()) GTEST_SKIP() << why;

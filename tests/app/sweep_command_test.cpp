@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -79,8 +80,8 @@ double mean_barrier_force(const fs::path& run, double from, double to) {
 // The paper's result in small (SPEC §6): on the shortened paper scene (100 m domain) the late
 // mean force on the barrier grows with the wave height, and strongly: the drift that carries
 // the floes to the barrier goes as the wave slope squared (Stokes, a^2 k omega), so each metre
-// of H adds more than the last. Measured here (80 s, mean over 40-80 s): about 0, 230 and
-// 1500 N for H = 3, 4, 5 m; the test asks for the order and for growth faster than linear.
+// of H adds more than the last. The runs behind media/fig3-short.png give, over 40-80 s, 5, 232
+// and 2056 N for H = 3, 4, 5 m; the test asks for the order and for growth faster than linear.
 TEST(SweepCommand, ShortenedPaperSweepLateForceGrowsWithWaveHeight) {
   TempDir dir("pancake-sweep-paper");
   const std::string scene = std::string(PANCAKE_SCENES) + "/paper/short-H3.5.toml";
@@ -91,6 +92,7 @@ TEST(SweepCommand, ShortenedPaperSweepLateForceGrowsWithWaveHeight) {
   const double f3 = mean_barrier_force(dir / "s" / "waves.height=3", 40.0, 80.0);
   const double f4 = mean_barrier_force(dir / "s" / "waves.height=4", 40.0, 80.0);
   const double f5 = mean_barrier_force(dir / "s" / "waves.height=5", 40.0, 80.0);
+  std::printf("late mean barrier force (40-80 s): H = 3 m %.1f N, 4 m %.1f N, 5 m %.1f N\n", f3, f4, f5);
   EXPECT_LT(f3, f4) << "H = 3 m: " << f3 << " N, H = 4 m: " << f4 << " N";
   EXPECT_LT(f4, f5) << "H = 4 m: " << f4 << " N, H = 5 m: " << f5 << " N";
   EXPECT_GT(f5 - f4, f4 - f3) << "the force grows no faster than linearly: " << f3 << ", " << f4 << ", " << f5 << " N";

@@ -43,6 +43,27 @@ TEST(ForcePlot, SmoothingKeepsAConstantAndALineInTheInterior) {
   EXPECT_EQ(smooth(t, line, 0.0), line);
 }
 
+// a spike train (one force peak per 8 s wave period) smoothed over a period is its mean, flat
+// to the very last point kept; the half windows at the ends, where fewer samples would be
+// averaged, are dropped
+TEST(ForcePlot, SmoothedSeriesIsFlatForASpikeTrainAndDropsTheEnds) {
+  ForceSeries s;
+  for (int i = 0; i <= 240; ++i) {  // 0 .. 120 s every 0.5 s
+    s.t.push_back(0.5 * i);
+    s.force.push_back(i % 16 == 5 ? 1600.0 : 0.0);  // 1600 N once every 16 rows = 8 s
+  }
+  const ForceSeries m = smoothed(s, 8.0);
+  ASSERT_FALSE(m.t.empty());
+  EXPECT_NEAR(m.t.front(), 4.0, 1e-12);
+  EXPECT_NEAR(m.t.back(), 116.0, 1e-12);
+  // a window of 8 s holds 17 samples, one or two of them a spike: 1600/17 or 3200/17
+  for (double f : m.force) {
+    EXPECT_GE(f, 1600.0 / 17.0 - 1e-9);
+    EXPECT_LE(f, 3200.0 / 17.0 + 1e-9);
+  }
+  EXPECT_EQ(smoothed(s, 0.0).t.size(), s.t.size());
+}
+
 TEST(ForcePlot, WritesPdfSvgAndPng) {
   TempDir dir("pancake-plot-write");
   const std::vector<ForceSeries> runs = {read_force_series(fake_run(dir, "waves.height=3")),

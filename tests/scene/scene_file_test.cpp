@@ -333,7 +333,7 @@ TEST(SceneFile, EmptyTablesSwitchEffectsOnWithDefaults) {
   EXPECT_DOUBLE_EQ(scene.contact->tangential_ratio, 0.6);
   EXPECT_DOUBLE_EQ(scene.water->density, 1010.0);
   EXPECT_EQ(scene.water->buoyancy, BuoyancyMethod::table);
-  EXPECT_EQ(scene.water->table_resolution, (std::array<int, 2>{64, 64}));
+  EXPECT_EQ(scene.water->table_resolution, (std::array<int, 2>{128, 128}));
   EXPECT_DOUBLE_EQ(scene.waves->height, 3.5);
   EXPECT_DOUBLE_EQ(scene.waves->length, 100.0);
   EXPECT_DOUBLE_EQ(scene.drag->normal, 0.6);
@@ -515,7 +515,7 @@ TEST(SceneFile, ValidKeysComeFromTheSchema) {
         "barrier.position", "inflow.zone", "output.checkpoint_interval", "render.camera",
         "render.cameras.<name>.fov"})
     EXPECT_EQ(unique.count(key), 1u) << key;
-  EXPECT_EQ(keys.size(), 48u);
+  EXPECT_EQ(keys.size(), 50u);
 }
 
 TEST(SceneFile, NamesOfTheChoices) {

@@ -190,7 +190,10 @@ TEST(Impact, DISABLED_ObliqueTiltedRimOntoFlatFloeBalancesEnergy) {
   EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
 }
 
-// fails: mid-contact imbalance 47 J = 6.4e-02 of the 732 J the collision moves (first contact step books 96 J of dashpot loss while kinetic + elastic fell 50 J), healing to -3e-4 after
+// fails: worst mid-contact imbalance 1.55e-03 of the 732 J the collision moves (goal 1e-3), -3e-4 at
+// the end. It was 6.4e-02 (the first contact step booked 96 J of dashpot loss while kinetic +
+// elastic fell 50 J) until the ledger booked each dashpot force's loss half in each of the two
+// half kicks it acts through.
 TEST(Impact, DISABLED_LedgerBalancesAtEveryStepOfADampedCollision) {
   // SPEC §5: the balance is accounted every step and written with every row of the series,
   // so the goal holds at every step, not only once the contact is over: the worst

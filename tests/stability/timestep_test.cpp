@@ -219,8 +219,7 @@ INSTANTIATE_TEST_SUITE_P(Shapes, LimitPerShape,
                          ::testing::Values(std::make_pair(1.0, 0.167), std::make_pair(1.0, 0.05),
                                            std::make_pair(1.0, 0.5)));
 
-// fails: dt = 0.4 s on water without [contact] runs to the end with exit 0 (no limit is computed without contacts): a floe released 5 cm above equilibrium reaches 662 J of kinetic energy
-TEST(TimeStep, DISABLED_PastTheBuoyancyLimitWithoutContactsIsRefused) {
+TEST(TimeStep, PastTheBuoyancyLimitWithoutContactsIsRefused) {
   // SPEC §4: "a step that is unstable for the scene's stiffness, damping or drag is
   // refused". Without contacts the stiff mode is heave on the hydrostatic spring
   // k_w = rho_w g A_wl (A_wl = 0.785 m^2 at the waterline of a flat paper floe) with mass

@@ -1,0 +1,290 @@
+// Micro-benchmarks of the simulation core: broad phase, narrow phase per configuration,
+// buoyancy evaluators, drag and a whole World::step on the shortened paper scene.
+// Run by hand, one thread for per-core figures:
+//   OMP_NUM_THREADS=1 ./pancake_bench --benchmark_filter='^BM_[^F]' --benchmark_min_time=0.5
+// (BM_Fig2Frame is render_bench.cpp's)
+// items/s is pairs or floes or evaluations per second as each benchmark says.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "core/broad_phase.hpp"
+#include "core/effects/buoyancy.hpp"
+#include "core/effects/drag.hpp"
+#include "core/effects/waves.hpp"
+#include "core/floe_shape.hpp"
+#include "core/narrow_phase.hpp"
+#include "core/parallel.hpp"
+#include "core/placement.hpp"
+#include "core/state.hpp"
+#include "core/world.hpp"
+#include "scene/scene_file.hpp"
+
+namespace pancake {
+namespace {
+
+// the paper's floe (1 m x 167 mm, 900 kg/m^3)
+FloeShape paper_floe() { return make_floe_shape(1.0, 0.167, 900.0); }
+
+// a 50% random layer of about `floes` paper floes in a domain 8.75 m wide, floating on the wave
+Scene layer_scene(double floes) {
+  const double width = 8.75, disk = std::numbers::pi * 0.25;
+  const double length = floes * disk / (0.5 * width);
+  return parse_scene_text("[run]\nduration = 1.0\n[domain]\nlength = " + std::to_string(length) +
+                              "\nwidth = 8.75\n[floes]\nconcentration = 0.5\n[gravity]\n[contact]\n"
+                              "[water]\n[waves]\n[drag]\n[added_mass]\n",
+                          "bench.toml");
+}
+
+// the layer compressed by 5% in x, so that neighbours come within reach as in a step with
+// contacts (the random layer itself has none: its floes do not touch)
+std::vector<Vec3> layer(double floes) {
+  const Scene scene = layer_scene(floes);
+  std::vector<Vec3> p = random_layer(scene, paper_floe(), {});
+  for (Vec3& x : p) x.x() *= 0.95;
+  return p;
+}
+
+// random sequential addition of a 50% layer (floes.concentration); items = floes placed
+void BM_RandomLayer(benchmark::State& state) {
+  const Scene scene = layer_scene(static_cast<double>(state.range(0)));
+  const FloeShape shape = paper_floe();
+  std::size_t placed = 0;
+  for (auto _ : state) {
+    const std::vector<Vec3> p = random_layer(scene, shape, {});
+    placed += p.size();
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(placed));
+}
+BENCHMARK(BM_RandomLayer)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+// broad phase: candidate pairs of a 50% random layer; items = floes
+void BM_BroadPhase(benchmark::State& state) {
+  const std::vector<Vec3> positions = layer(static_cast<double>(state.range(0)));
+  const FloeShape shape = paper_floe();
+  BroadPhase broad(2.0 * shape.outer_radius(), 8.75);
+  std::vector<CandidatePair> pairs;
+  broad.find_pairs(positions, pairs);  // warm: no allocation afterwards
+  for (auto _ : state) {
+    broad.find_pairs(positions, pairs);
+    benchmark::DoNotOptimize(pairs.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(positions.size()));
+  state.SetLabel("floes=" + std::to_string(positions.size()) +
+                 " pairs_per_floe=" + std::to_string(static_cast<double>(pairs.size()) / positions.size()));
+}
+BENCHMARK(BM_BroadPhase)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// narrow phase, one configuration per benchmark; items = contact evaluations
+Vec3 tilted_axis(double degrees) {
+  const double a = degrees * std::numbers::pi / 180.0;
+  return {std::sin(a), 0.0, std::cos(a)};
+}
+
+void run_narrow(benchmark::State& state, const CoreDisk& a, const CoreDisk& b, double r2) {
+  // a small wobble of b's position, so that nothing is hoisted out of the loop
+  const double wobble[4] = {0.0, 1e-4, -1e-4, 2e-4};
+  CoreDisk bb = b;
+  int k = 0;
+  std::int64_t touching = 0;
+  for (auto _ : state) {
+    bb.centre.x() = b.centre.x() + wobble[k++ & 3];
+    const ContactGeometry g = floe_floe_contact(a, r2, bb, r2, face_parallel_cos);
+    touching += g.count;
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("points=" + std::to_string(touching / std::max<std::int64_t>(1, state.iterations())));
+}
+
+void BM_Narrow_RimRim(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const CoreDisk a{{0, 0, 0}, {0, 0, 1}, s.r1};
+  const CoreDisk b{{2.0 * s.outer_radius() - 0.01, 0.1, 0.0}, {0, 0, 1}, s.r1};
+  run_narrow(state, a, b, s.r2);
+}
+BENCHMARK(BM_Narrow_RimRim);
+
+void BM_Narrow_TiltedRimOnFace(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const CoreDisk a{{0, 0, 0}, {0, 0, 1}, s.r1};
+  // b tilted 30 degrees, its lowest rim point pressed 1 cm into a's top face
+  const double tilt = 30.0 * std::numbers::pi / 180.0;
+  // (its lowest rim point is at x = -0.2 + r1 cos 30 = 0.16, over a's face)
+  const CoreDisk b{{-0.2, 0.05, 2.0 * s.r2 + s.r1 * std::sin(tilt) - 0.01}, tilted_axis(30.0), s.r1};
+  run_narrow(state, a, b, s.r2);
+}
+BENCHMARK(BM_Narrow_TiltedRimOnFace);
+
+void BM_Narrow_FaceOnFace(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const CoreDisk a{{0, 0, 0}, {0, 0, 1}, s.r1};
+  // b lying on a, 2 degrees from parallel, shifted by 0.3 m: the four-point manifold
+  const CoreDisk b{{0.3, 0.1, 2.0 * s.r2 - 0.005}, tilted_axis(2.0), s.r1};
+  run_narrow(state, a, b, s.r2);
+}
+BENCHMARK(BM_Narrow_FaceOnFace);
+
+void BM_Narrow_FaceHandover(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const CoreDisk a{{0, 0, 0}, {0, 0, 1}, s.r1};
+  // 6 degrees: between 4 and 8, the manifold and the single point both
+  const CoreDisk b{{-0.3, 0.1, 2.0 * s.r2 + s.r1 * std::sin(6.0 * std::numbers::pi / 180.0) - 0.01},
+                   tilted_axis(6.0), s.r1};
+  run_narrow(state, a, b, s.r2);
+}
+BENCHMARK(BM_Narrow_FaceHandover);
+
+void BM_Narrow_Barrier(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const double plane = 100.0;
+  // a floe tilted 10 degrees with its rim 1 cm into the wall
+  const CoreDisk a{{plane - s.r1 * std::cos(10.0 * std::numbers::pi / 180.0) - s.r2 + 0.01, 0.0, 0.0},
+                   tilted_axis(10.0), s.r1};
+  const double wobble[4] = {0.0, 1e-4, -1e-4, 2e-4};
+  int k = 0;
+  std::int64_t touching = 0;
+  CoreDisk aa = a;
+  for (auto _ : state) {
+    aa.centre.x() = a.centre.x() + wobble[k++ & 3];
+    const ContactGeometry g = floe_barrier_contact(aa, s.r2, plane, face_parallel_cos);
+    touching += g.count;
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("points=" + std::to_string(touching / std::max<std::int64_t>(1, state.iterations())));
+}
+BENCHMARK(BM_Narrow_Barrier);
+
+// buoyancy: one below_plane evaluation over a spread of (h, tilt); items = evaluations
+template <class Evaluator>
+void run_buoyancy(benchmark::State& state, const Evaluator& ev) {
+  const FloeShape s = paper_floe();
+  constexpr int n = 64;
+  std::vector<double> hs(n), tilts(n);
+  for (int i = 0; i < n; ++i) {
+    tilts[i] = 0.5 * std::numbers::pi * ((i * 37) % n) / n;
+    const double e = s.r1 * std::sin(tilts[i]) + s.r2;
+    hs[i] = e * (2.0 * ((i * 11) % n) / n - 1.0);
+  }
+  int k = 0;
+  for (auto _ : state) {
+    const Submerged sub = ev.below_plane(hs[k], tilts[k]);
+    benchmark::DoNotOptimize(sub);
+    k = (k + 1) & (n - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Buoyancy_Table64(benchmark::State& state) {
+  const TableBuoyancy table(paper_floe(), 64, 64);
+  run_buoyancy(state, table);
+}
+BENCHMARK(BM_Buoyancy_Table64);
+
+void BM_Buoyancy_Exact(benchmark::State& state) {
+  const ExactBuoyancy exact(paper_floe());
+  run_buoyancy(state, exact);
+}
+BENCHMARK(BM_Buoyancy_Exact)->Unit(benchmark::kMicrosecond);
+
+// the whole tangent-plane buoyancy of one floe (surface sample, frame, table, force, moment)
+void BM_Buoyancy_TangentPlanePerFloe(benchmark::State& state) {
+  const FloeShape s = paper_floe();
+  const TableBuoyancy table(s, 64, 64);
+  Wave wave;
+  wave.height = 3.5;
+  const double h_eq = equilibrium_height(s, 1010.0);
+  const Quat q(Eigen::AngleAxisd(0.1, Vec3(0.3, 1.0, 0.0).normalized()));
+  double x = 0.0;
+  for (auto _ : state) {
+    x += 0.37;
+    if (x > 100.0) x -= 100.0;
+    const ForceMoment fm = buoyancy_tangent_plane(table, Vec3(x, 1.0, wave.elevation(x, 0.0) + h_eq), q, wave,
+                                                  0.0, 1010.0, 9.81);
+    benchmark::DoNotOptimize(fm);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Buoyancy_TangentPlanePerFloe);
+
+// drag on a floating 50% layer; items = floes
+void BM_Drag(benchmark::State& state) {
+  const Scene scene = layer_scene(static_cast<double>(state.range(0)));
+  const FloeShape s = paper_floe();
+  const std::vector<Vec3> centres = random_layer(scene, s, {});
+  FloeArrays floes;
+  floes.reserve(centres.size());
+  std::vector<Vec3> velocity, angular;
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const Vec3 v(0.1 * std::sin(0.1 * i), 0.05 * std::cos(0.3 * i), 0.02);
+    const Vec3 w(0.01, -0.02, 0.05 * std::sin(0.2 * i));
+    floes.push_back(static_cast<std::uint32_t>(i), centres[i], Quat::Identity(), v, w, false);
+    velocity.push_back(v);
+    angular.push_back(w);
+  }
+  const std::vector<std::uint8_t> covered(centres.size(), 0);
+  Wave wave;
+  wave.height = 3.5;
+  Drag drag(*scene.drag, 1010.0, s, wave);
+  const MassModel mass = mass_model_for(scene, s);
+  EffectContext ctx;
+  ctx.time = 0.0;
+  ctx.dt = 1e-3;
+  ctx.mass = &mass;
+  ctx.velocity = &velocity;
+  ctx.angular_velocity = &angular;
+  ctx.covered = &covered;
+  for (auto _ : state) {
+    drag.apply(ctx, floes);
+    benchmark::DoNotOptimize(floes.force.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(floes.size()));
+}
+BENCHMARK(BM_Drag)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// a whole step of the shortened paper scene (every effect on) on range(0) threads;
+// items = floe-steps
+void BM_WorldStep_ShortH35(benchmark::State& state) {
+  // the scene beside this source file (tests/bench/ -> the root), else from the working folder
+  std::filesystem::path file =
+      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "scenes/paper/short-H3.5.toml";
+  if (!std::filesystem::exists(file)) file = "scenes/paper/short-H3.5.toml";
+  if (!std::filesystem::exists(file)) {
+    state.SkipWithError(("scene not found: " + file.string() + " (run from the source root)").c_str());
+    return;
+  }
+  const Scene scene = load_scene(file);
+#ifdef _OPENMP
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+#endif
+  World world(scene);
+  for (int i = 0; i < 20; ++i) world.step();  // past the first step's allocations
+  std::int64_t floe_steps = 0;
+  for (auto _ : state) {
+    world.step();
+    floe_steps += static_cast<std::int64_t>(world.floes().size());
+  }
+  state.SetItemsProcessed(floe_steps);
+  state.SetLabel("floes=" + std::to_string(world.floes().size()) +
+                 " threads=" + std::to_string(max_threads()));
+#ifdef _OPENMP
+  omp_set_num_threads(threads_before);
+#endif
+}
+// one thread: items/s from the process's CPU time; two: from wall time (the CPU time counted
+// is the main thread's only)
+BENCHMARK(BM_WorldStep_ShortH35)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStep_ShortH35)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pancake
