@@ -139,7 +139,11 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
         stats_.worst_b = id_b;
       }
     }
-    if (c.geometry.cores_intersect && stats_.interpenetrations++ == 0) {
+    // passing through: core disks that cut each other have no closest direction left to push
+    // apart along; against the barrier the normal stays +x however deep the overlap, so there
+    // a floe is passing through once its centre reaches the wall
+    const bool through = c.barrier ? floes.position[c.a].x() >= *barrier_x_ : c.geometry.cores_intersect;
+    if (through && stats_.interpenetrations++ == 0) {
       stats_.cut_a = id_a;
       stats_.cut_b = id_b;
     }

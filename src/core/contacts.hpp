@@ -44,7 +44,7 @@ struct ContactStepStats {
   double damping_power = 0.0;         // W dissipated by the dashpots
   double friction_loss = 0.0;         // J dissipated by slip this step
   double abs_power = 0.0;             // W, sum of |F . u| over points (energy moving through contacts)
-  std::size_t interpenetrations = 0;  // pairs whose core disks intersect
+  std::size_t interpenetrations = 0;  // pairs passing through: core disks that intersect, or a floe whose centre reached the barrier
   std::uint32_t cut_a = 0, cut_b = 0;     // ids of the first such pair (cut_b: barrier_id for the barrier)
   double max_overlap = 0.0;           // m, largest overlap delta
   std::uint32_t worst_a = 0, worst_b = 0;  // ids of the pair with the largest overlap

@@ -96,6 +96,8 @@ TEST(RunStops, WhenCoreDisksCutEachOther) {
   EXPECT_TRUE(contains(r.output, "floe 0 and floe 1")) << r.output;
 }
 
+// at 60 m/s the barrier's spring (167 kN/m) takes the floe's 245 kJ only over 1.7 m, more than
+// the floe's radius: its centre reaches the wall
 TEST(RunStops, WhenAFloeCrossesTheBarrier) {
   TempDir dir("pancake-instability");
   const CommandResult r = run_in(dir, head_on_scene(60.0, true, "energy_tolerance = 1e30\n"));
