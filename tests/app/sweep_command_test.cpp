@@ -80,8 +80,8 @@ double mean_barrier_force(const fs::path& run, double from, double to) {
 // The paper's result in small (SPEC §6): on the shortened paper scene (100 m domain) the late
 // mean force on the barrier grows with the wave height, and strongly: the drift that carries
 // the floes to the barrier goes as the wave slope squared (Stokes, a^2 k omega), so each metre
-// of H adds more than the last. The runs behind media/fig3-short.png give, over 40-80 s, 5, 232
-// and 2056 N for H = 3, 4, 5 m; the test asks for the order and for growth faster than linear.
+// of H adds more than the last. Measured by this test: 3, 241 and 1668 N for H = 3, 4, 5 m; it
+// asks for the order and for growth faster than linear.
 TEST(SweepCommand, ShortenedPaperSweepLateForceGrowsWithWaveHeight) {
   TempDir dir("pancake-sweep-paper");
   const std::string scene = std::string(PANCAKE_SCENES) + "/paper/short-H3.5.toml";
