@@ -20,7 +20,7 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   candidate_geometry_.resize(nc);
 
   // narrow phase: each candidate on its own, so threads cannot change the result
-#pragma omp parallel for schedule(static) if (nc > 256)
+#pragma omp parallel for schedule(static) if (nc >= parallel_min_floes)
   for (std::size_t k = 0; k < nc; ++k) {
     const CandidatePair& p = candidates_[k];
     if (floes.fixed[p.a] && floes.fixed[p.b]) {

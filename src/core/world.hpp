@@ -48,8 +48,6 @@ inline constexpr double auto_dt_fraction = 1.0 / 50.0;
 // |cos| of the angle between floe axes above which faces count as parallel, for
 // contact.face_angle in degrees (0: never, 2.0 is returned)
 double face_parallel_cos_for(double face_angle_degrees);
-// the default, 8 degrees
-inline constexpr double face_parallel_cos = 0.990268068741570;
 
 class World {
  public:

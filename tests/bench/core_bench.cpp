@@ -96,7 +96,7 @@ void run_narrow(benchmark::State& state, const CoreDisk& a, const CoreDisk& b, d
   std::int64_t touching = 0;
   for (auto _ : state) {
     bb.centre.x() = b.centre.x() + wobble[k++ & 3];
-    const ContactGeometry g = floe_floe_contact(a, r2, bb, r2, face_parallel_cos);
+    const ContactGeometry g = floe_floe_contact(a, r2, bb, r2, face_parallel_cos_for(ContactConfig{}.face_angle));
     touching += g.count;
     benchmark::DoNotOptimize(g);
   }
@@ -154,7 +154,7 @@ void BM_Narrow_Barrier(benchmark::State& state) {
   CoreDisk aa = a;
   for (auto _ : state) {
     aa.centre.x() = a.centre.x() + wobble[k++ & 3];
-    const ContactGeometry g = floe_barrier_contact(aa, s.r2, plane, face_parallel_cos);
+    const ContactGeometry g = floe_barrier_contact(aa, s.r2, plane, face_parallel_cos_for(ContactConfig{}.face_angle));
     touching += g.count;
     benchmark::DoNotOptimize(g);
   }
