@@ -5,6 +5,15 @@
 
 namespace pancake {
 
+namespace {
+
+// skin of the neighbour list, as a fraction of the reach (two outer radii): at the paper's
+// wave speeds (~1.4 m/s, 0.9 ms steps) the list lasts ~40 steps, and it lists ~20% more pairs
+// than touch-candidates
+constexpr double skin_fraction = 0.1;
+
+}  // namespace
+
 ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const MassModel& mass,
                            double width, std::optional<double> barrier_x, double parallel_cos)
     : law_(law),
@@ -12,10 +21,10 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
       mass_(mass),
       barrier_x_(barrier_x),
       parallel_cos_(parallel_cos),
-      broad_(2.0 * shape.outer_radius(), width) {}
+      neighbours_(2.0 * shape.outer_radius(), width, skin_fraction * 2.0 * shape.outer_radius()) {}
 
 void ContactStage::find_contacts(const FloeArrays& floes) {
-  broad_.find_pairs(floes.position, candidates_);
+  neighbours_.find_pairs(floes.position, floes.id, candidates_);
   const std::size_t nc = candidates_.size();
   candidate_geometry_.resize(nc);
 

@@ -13,6 +13,7 @@
 #include "core/floe_shape.hpp"
 #include "core/integrate.hpp"
 #include "core/narrow_phase.hpp"
+#include "core/neighbour_list.hpp"
 #include "core/state.hpp"
 
 namespace pancake {
@@ -79,6 +80,7 @@ class ContactStage {
   const std::vector<ContactRecord>& history() const { return history_; }
   void set_history(std::vector<ContactRecord> h) { history_ = std::move(h); }
   const ContactLaw& law() const { return law_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
 
  private:
   struct Active {
@@ -93,7 +95,7 @@ class ContactStage {
   MassModel mass_;
   std::optional<double> barrier_x_;
   double parallel_cos_;
-  BroadPhase broad_;
+  NeighbourList neighbours_;
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;

@@ -1,0 +1,83 @@
+#include "core/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.hpp"
+#include "core/state.hpp"
+
+namespace pancake {
+
+namespace {
+
+// the grid needs two listed distances across the width (one nearest image)
+double usable_skin(double reach, double width, double skin) {
+  return std::max(0.0, std::min(skin, 0.5 * width - reach));
+}
+
+}  // namespace
+
+NeighbourList::NeighbourList(double reach, double width, double skin)
+    : reach_(reach),
+      width_(width),
+      skin_(usable_skin(reach, width, skin)),
+      grid_(reach + usable_skin(reach, width, skin), width) {}
+
+bool NeighbourList::must_rebuild(const std::vector<Vec3>& positions,
+                                 const std::vector<std::uint32_t>& ids) const {
+  const std::size_t n = positions.size();
+  if (skin_ <= 0.0 || n != reference_.size() || ids != ids_) return true;
+  // Each floe within half the skin of where it was: a pair now within reach was within
+  // reach + skin then. A little short of half, so that round-off in the distances cannot
+  // lose a pair; a non-finite position fails the comparison and rebuilds.
+  const double limit2 = 0.2401 * skin_ * skin_;  // (0.49 skin)^2
+  bool far = false;
+#pragma omp parallel for schedule(static) reduction(|| : far) if (n >= parallel_min_floes)
+  for (std::size_t i = 0; i < n; ++i)
+    if (!((positions[i] - reference_[i]).squaredNorm() <= limit2)) far = true;
+  return far;
+}
+
+void NeighbourList::rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) {
+  grid_.find_pairs(positions, listed_);
+  reference_ = positions;
+  ids_ = ids;
+  ++rebuilds_;
+}
+
+void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first, std::size_t last,
+                           std::vector<CandidatePair>& out) const {
+  // the grid's own test (BroadPhase::pairs_of), term for term: the same pairs and shifts
+  const double reach2 = reach_ * reach_;
+  for (std::size_t k = first; k < last; ++k) {
+    const CandidatePair& c = listed_[k];
+    const Vec3 d = positions[c.b] - positions[c.a];
+    const double shift = -width_ * std::round(d.y() / width_);
+    const double dy = d.y() + shift;
+    if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2) out.push_back({c.a, c.b, shift});
+  }
+}
+
+void NeighbourList::find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
+                               std::vector<CandidatePair>& pairs) {
+  if (must_rebuild(positions, ids)) rebuild(positions, ids);
+  pairs.clear();
+  const std::size_t m = listed_.size();
+  const int threads = positions.size() >= parallel_min_floes ? max_threads() : 1;
+  if (threads <= 1) {
+    filter(positions, 0, m, pairs);
+    return;
+  }
+  // consecutive blocks of the list, each filtered on its own and joined in order
+  if (static_cast<int>(per_thread_.size()) < threads) per_thread_.resize(threads);
+  for (auto& out : per_thread_) out.clear();  // OpenMP may start fewer threads than asked
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = thread_index();
+    const int nt = thread_count();
+    filter(positions, m * t / nt, m * (t + 1) / nt, per_thread_[t]);
+  }
+  for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].begin(), per_thread_[t].end());
+}
+
+}  // namespace pancake

@@ -1,0 +1,47 @@
+// Neighbour list (Verlet list with a skin): the broad phase's grid lists the pairs within
+// reach + skin once, and each step only filters that list by the current distances, until a
+// floe has moved half the skin (or the floes present changed). The pairs returned are exactly
+// those the grid would find this step, in the same order with the same image shifts, so the
+// list changes the cost of a step, never its result.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/broad_phase.hpp"
+#include "core/vec.hpp"
+
+namespace pancake {
+
+class NeighbourList {
+ public:
+  // reach: centre distance below which two floes may touch, m; width: period in y, m;
+  // skin: extra distance listed, m (cut to what the width allows; 0 rebuilds every step)
+  NeighbourList(double reach, double width, double skin);
+
+  // pairs (a < b) within reach, sorted by (a, b), with the nearest periodic image; ids name
+  // the floe in each slot, so that a change of the floes present rebuilds the list
+  void find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
+                  std::vector<CandidatePair>& pairs);
+
+  double reach() const { return reach_; }
+  double skin() const { return skin_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+
+ private:
+  bool must_rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) const;
+  void rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids);
+  // the pairs of list entries [first, last) within reach now, appended to out
+  void filter(const std::vector<Vec3>& positions, std::size_t first, std::size_t last,
+              std::vector<CandidatePair>& out) const;
+
+  double reach_, width_, skin_;
+  BroadPhase grid_;                     // with reach + skin
+  std::vector<CandidatePair> listed_;   // pairs within reach + skin at the last rebuild
+  std::vector<Vec3> reference_;         // positions at the last rebuild
+  std::vector<std::uint32_t> ids_;      // floes at the last rebuild
+  std::vector<std::vector<CandidatePair>> per_thread_;
+  std::uint64_t rebuilds_ = 0;
+};
+
+}  // namespace pancake

@@ -1,0 +1,112 @@
+// Neighbour list: at every step it returns exactly the grid's pairs (same order, same image
+// shifts) while floes wander, cross the seam, leave and arrive, jump, or turn non-finite; and
+// it reuses the list between rebuilds (otherwise it would cost more than the grid).
+#include "core/neighbour_list.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace pancake {
+namespace {
+
+constexpr double reach = 1.0, width = 8.75, skin = 0.1;
+
+void expect_same_pairs(const std::vector<CandidatePair>& got, const std::vector<CandidatePair>& want,
+                       int step) {
+  ASSERT_EQ(got.size(), want.size()) << "step " << step;
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].a, want[k].a) << "step " << step << " pair " << k;
+    EXPECT_EQ(got[k].b, want[k].b) << "step " << step << " pair " << k;
+    // bit for bit: the list must not change a step's result
+    EXPECT_EQ(got[k].shift_y, want[k].shift_y) << "step " << step << " pair " << k;
+  }
+}
+
+TEST(NeighbourList, ReturnsTheGridsPairsAtEveryStepOfARandomWalk) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(0.0, 25.0), uy(0.0, width), uz(-0.2, 0.2), step(-0.004, 0.004);
+  std::vector<Vec3> p(500);
+  std::vector<std::uint32_t> ids(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p[i] = Vec3(ux(rng), uy(rng), uz(rng));
+    ids[i] = static_cast<std::uint32_t>(i);
+  }
+  NeighbourList list(reach, width, skin);
+  BroadPhase grid(reach, width);
+  std::vector<CandidatePair> got, want;
+  std::uint32_t next_id = static_cast<std::uint32_t>(p.size());
+  const int steps = 600;
+  for (int s = 0; s < steps; ++s) {
+    for (auto& x : p) {
+      x += Vec3(step(rng), step(rng), 0.1 * step(rng));
+      x.y() = wrap_periodic(x.y(), width);  // across the seam, as the world wraps them
+    }
+    if (s % 97 == 50) {
+      // one floe leaves (the last slot takes its place) and a new one arrives near by
+      const std::size_t gone = static_cast<std::size_t>(s) % p.size();
+      p[gone] = p.back();
+      ids[gone] = ids.back();
+      p.back() = p[gone] + Vec3(0.02, 0.0, 0.0);
+      ids.back() = next_id++;
+    }
+    if (s % 131 == 70) {
+      // two floes swap slots: the same positions under other ids
+      std::swap(p[3], p[4]);
+      std::swap(ids[3], ids[4]);
+    }
+    list.find_pairs(p, ids, got);
+    grid.find_pairs(p, want);
+    expect_same_pairs(got, want, s);
+  }
+  // each floe wanders ~0.0023 m a step per axis: the farthest of 500 needs tens of steps to
+  // cover half the skin (0.05 m), so most steps reuse the list
+  EXPECT_LT(list.rebuilds(), static_cast<std::uint64_t>(steps / 4));
+  EXPECT_GT(list.rebuilds(), 1u);
+}
+
+TEST(NeighbourList, SeesAPairThatClosesInOneLongJump) {
+  // a floe that moves farther than the skin in one step (a fast one, or a checkpoint restore)
+  std::vector<Vec3> p = {Vec3(5.0, 4.0, 0.0), Vec3(8.0, 4.0, 0.0)};
+  const std::vector<std::uint32_t> ids = {1, 2};
+  NeighbourList list(reach, width, skin);
+  std::vector<CandidatePair> pairs;
+  list.find_pairs(p, ids, pairs);
+  EXPECT_TRUE(pairs.empty());
+  p[1] = Vec3(5.9, 4.0, 0.0);
+  list.find_pairs(p, ids, pairs);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].b, 1u);
+}
+
+TEST(NeighbourList, DropsANonFiniteFloeAndKeepsTheOthers) {
+  std::vector<Vec3> p = {Vec3(5.0, 4.0, 0.0), Vec3(5.5, 4.0, 0.0), Vec3(5.0, 4.6, 0.0)};
+  const std::vector<std::uint32_t> ids = {1, 2, 3};
+  NeighbourList list(reach, width, skin);
+  std::vector<CandidatePair> pairs;
+  list.find_pairs(p, ids, pairs);
+  EXPECT_EQ(pairs.size(), 3u);
+  p[1].x() = std::numeric_limits<double>::quiet_NaN();
+  list.find_pairs(p, ids, pairs);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].a, 0u);
+  EXPECT_EQ(pairs[0].b, 2u);
+}
+
+TEST(NeighbourList, NarrowestDomainLeavesNoSkinAndStillMatches) {
+  // width 2 reach: one nearest image needs the whole width, so no skin is left
+  NeighbourList list(reach, 2.0 * reach, skin);
+  EXPECT_EQ(list.skin(), 0.0);
+  BroadPhase grid(reach, 2.0 * reach);
+  std::vector<Vec3> p = {Vec3(1.0, 0.1, 0.0), Vec3(1.3, 1.9, 0.0), Vec3(1.6, 1.0, 0.0)};
+  const std::vector<std::uint32_t> ids = {1, 2, 3};
+  std::vector<CandidatePair> got, want;
+  list.find_pairs(p, ids, got);
+  grid.find_pairs(p, want);
+  expect_same_pairs(got, want, 0);
+}
+
+}  // namespace
+}  // namespace pancake
