@@ -125,32 +125,39 @@ PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, do
   if (kt > 0.0) {
     // the spring stretches by the tangential displacement over the step just taken
     const Vec3 u_step = b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point);
-    Vec3 ut = u_step - u_step.dot(n) * n;
+    const Vec3 displacement = dt * (u_step - u_step.dot(n) * n);
     // a new contact has existed for delta / |u_n| of the step: only that much stretch counts
-    if (new_contact && un < 0.0) ut *= std::min(1.0, cp.overlap / (-un) / dt);
+    const double part = new_contact && un < 0.0 ? std::min(1.0, cp.overlap / (-un) / dt) : 1.0;
+    const Vec3 stretch = part * displacement;
     // an elastic-perfectly-plastic slider: a cap that shrank (the normal force fell) first
-    // releases the excess spring energy; then the step's stretch loads the spring, and what
-    // goes past the cap slides at the cap. The work lost in sliding is the capped force times
-    // the slip velocity, which the ledger takes after the step's last kick (see
-    // ContactStage::dissipation_power) so that force and velocity belong to the same time.
+    // brings the spring down to it; then the step's stretch loads the spring, and what goes
+    // past the cap slides at the cap.
     const double cap = law.friction * fn;
-    const double stored_energy = tangential.squaredNorm() / (2.0 * kt);
+    const Vec3 applied = tangential;  // the force of the last step, turned with the contact
     double mag = tangential.norm();
-    double released = 0.0;
     if (mag > cap) {
-      released = (mag * mag - cap * cap) / (2.0 * kt);
       tangential *= cap / mag;
       out.slipping = true;
     }
-    tangential -= kt * dt * ut;
+    tangential -= kt * stretch;
     mag = tangential.norm();
     if (mag > cap) {
       tangential *= cap / mag;
       out.slipping = true;
       out.sliding = true;
-      out.spring_energy_change = tangential.squaredNorm() / (2.0 * kt) - stored_energy;
-    } else {
-      out.friction_loss = released;
+    }
+    if (out.slipping || part < 1.0) {
+      // The pair of forces +-T does work T . (dt u_t) on the floes over the step's tangential
+      // displacement (all of it: the kicks apply this step's force over the whole half step,
+      // even to a contact that began inside it), with T at the middle of the step,
+      // (last + this) / 2, as the kicks apply it; what the spring does not keep of that work
+      // is lost to friction. A spring that neither slid nor shrank keeps all of it (the same
+      // sum is then exactly zero), so only slipping steps book a loss, and the booking is
+      // second order in dt. A spring that began inside the step stores only the stretch since
+      // then, k_t/2 |part d|^2 of the k_t/2 part |d|^2 the kick does on it: the difference,
+      // k_t/2 part (1 - part) |d|^2 = O(dt^2) once per contact, is booked here too.
+      out.friction_loss = -0.5 * (applied + tangential).dot(displacement) -
+                          (tangential.squaredNorm() - applied.squaredNorm()) / (2.0 * kt);
     }
     out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap + tangential.squaredNorm() / (2.0 * kt);
   } else {

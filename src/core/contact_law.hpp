@@ -51,10 +51,10 @@ struct PointForce {
   double damping_force = 0.0;      // N, part of normal_force beyond the spring (may be < 0 when clamped)
   double approach_speed = 0.0;     // m/s, delta_dot
   double elastic_energy = 0.0;     // J stored in the normal and tangential springs
-  double friction_loss = 0.0;      // J released when the Coulomb cap shrank under a loaded spring
+  double friction_loss = 0.0;      // J lost to friction this step (the cap shrank under a loaded
+                                   // spring, or the spring slid at the cap)
   bool slipping = false;           // the cap acted this step
   bool sliding = false;            // the spring slid at the cap: its force works against the slip
-  double spring_energy_change = 0.0;  // J, when sliding: what the spring kept of the work done on it
 };
 
 // Force at one contact point. tangential: the stored tangential spring force on b, carried

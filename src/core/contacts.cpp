@@ -136,10 +136,9 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
       const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
       stats_.elastic_energy += f.elastic_energy;
       stats_.damping_power += f.damping_force * f.approach_speed;
-      if (f.damping_force != 0.0 || f.sliding)
+      if (f.damping_force != 0.0)
         dissipating_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, f.damping_force,
-                                f.sliding ? Vec3(f.force_on_b - f.normal_force * cp.normal) : Vec3::Zero(),
-                                f.spring_energy_change});
+                                -(mb.step_velocity_at(cp.point) - ma.step_velocity_at(cp.point)).dot(cp.normal)});
       stats_.friction_loss += f.friction_loss;
       stats_.abs_power += std::abs(f.force_on_b.dot(u));
       if (cp.overlap > stats_.max_overlap) {
@@ -172,8 +171,9 @@ void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
   }
 }
 
-ContactStage::Dissipation ContactStage::dissipation(const FloeArrays& floes, double dt) const {
-  Dissipation p;
+ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
+  DampingLoss loss;
+  const double h = 0.5 * dt;
   for (const DissipatingPoint& d : dissipating_) {
     const Vec3 ua = floes.velocity[d.a] + floes.angular_velocity[d.a].cross(d.point - floes.position[d.a]);
     Vec3 ub = Vec3::Zero();
@@ -181,12 +181,11 @@ ContactStage::Dissipation ContactStage::dissipation(const FloeArrays& floes, dou
       const Vec3 cb = floes.position[d.b] + Vec3(0.0, d.shift_y, 0.0);
       ub = floes.velocity[d.b] + floes.angular_velocity[d.b].cross(d.point - cb);
     }
-    const Vec3 u = ub - ua;
-    p.normal += d.damping_force * (-u.dot(d.normal));
-    // a sliding spring loses the work done on it, less what it kept
-    if (d.sliding_force.squaredNorm() > 0.0) p.friction += -dt * d.sliding_force.dot(u) - d.spring_energy_change;
+    const double approach = -(ub - ua).dot(d.normal);
+    loss.now += d.damping_force * h * 0.5 * (d.step_approach + approach);
+    loss.later += d.damping_force * h * 0.5 * (3.0 * approach - d.step_approach);
   }
-  return p;
+  return loss;
 }
 
 }  // namespace pancake

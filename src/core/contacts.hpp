@@ -43,7 +43,7 @@ struct ContactStepStats {
   double barrier_force = 0.0;         // N, x-force the floes push on the barrier with
   double elastic_energy = 0.0;        // J in the springs now
   double damping_power = 0.0;         // W dissipated by the dashpots
-  double friction_loss = 0.0;         // J dissipated by slip this step
+  double friction_loss = 0.0;         // J dissipated by friction this step (cap shrinking, sliding)
   double abs_power = 0.0;             // W, sum of |F . u| over points (energy moving through contacts)
   std::size_t interpenetrations = 0;  // pairs passing through: core disks that intersect, or a floe whose centre reached the barrier
   std::uint32_t cut_a = 0, cut_b = 0;     // ids of the first such pair (cut_b: barrier_id for the barrier)
@@ -63,14 +63,18 @@ class ContactStage {
   void apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                     const std::vector<Vec3>& angular_velocity, double dt);
 
-  // power dissipated (W) by the dashpots and by sliding friction, with the floes' velocities as
-  // they are now: after the step's last kick these are the velocities the forces worked
-  // against, which closes the ledger an order better than the predicted velocities
-  struct Dissipation {
-    double normal = 0.0;    // W
-    double friction = 0.0;  // J this step
+  // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
+  // act through: the one that closed this step (now) and the one that opens the next (later).
+  // Each half kick of length h = dt/2 takes F_d h (u_before + u_after)/2, with u the normal
+  // approach speed at the point: before this step's last kick the floes moved at the step's
+  // velocities, after it at the current ones, and the next kick changes them by as much again
+  // (the same forces act through both), so u after it is 2 u_now - u_step. Sliding friction is
+  // booked by the contact law itself (ContactStepStats::friction_loss).
+  struct DampingLoss {
+    double now = 0.0;    // J, in the half kick that closed this step
+    double later = 0.0;  // J, in the half kick that opens the next step
   };
-  Dissipation dissipation(const FloeArrays& floes, double dt) const;
+  DampingLoss damping_loss(const FloeArrays& floes, double dt) const;
 
   // covered[i] = 1 for each floe with another floe pressed under it (a contact whose normal
   // points mostly up from the other floe to it): the interior of a pile gets no drag
@@ -99,15 +103,14 @@ class ContactStage {
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;
-  // contact points whose forces dissipate: dashpot force along the normal, sliding friction
+  // contact points whose dashpots act: their force along the normal
   struct DissipatingPoint {
     std::uint32_t a, b;
     bool barrier;
     double shift_y;
     Vec3 point, normal;
     double damping_force;
-    Vec3 sliding_force;  // on b; zero when the spring did not slide
-    double spring_energy_change;  // J kept by the sliding spring this step
+    double step_approach;  // m/s, approach speed at the point at the step's velocities
   };
   std::vector<DissipatingPoint> dissipating_;
   std::vector<ContactRecord> history_, next_history_;

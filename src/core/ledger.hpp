@@ -21,12 +21,12 @@ struct EnergyLedger {
 
   double initial_total = 0.0;  // kinetic + potential + elastic at the start
 
-  // W, the dashpots' power at the end of the last step. A force evaluated at the end of a step
-  // acts through the half kick that closes this step and the one that opens the next, so its
-  // loss is booked half now and half with the next step; booked whole at once, a contact's
-  // first step would show a loss that the kinetic energy has not yet seen (several % of a
-  // damped collision's energy, taken back by its end)
-  double last_damping_power = 0.0;
+  // J, what the dashpot forces of the last step take in the half kick that opens this one. A
+  // force evaluated at the end of a step acts through the half kick that closes it and the one
+  // that opens the next; its loss is booked with each half kick as it happens, else a
+  // contact's first step would show a loss the kinetic energy has not yet seen (several % of a
+  // damped collision's energy, taken back by its end; see ContactStage::damping_loss)
+  double damping_loss_ahead = 0.0;
 
   double total() const { return kinetic + potential + elastic; }
   // balance error, absolute (J)

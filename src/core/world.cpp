@@ -289,10 +289,9 @@ void World::update_ledger() {
     const ContactStepStats& s = contacts_->stats();
     ledger_.elastic = s.elastic_energy;
     // each force evaluation stands for the span [t - dt/2, t + dt/2] (as in the kicks)
-    const ContactStage::Dissipation d = contacts_->dissipation(floes_, dt);
-    ledger_.dissipated_normal += 0.5 * dt * (ledger_.last_damping_power + d.normal);
-    ledger_.last_damping_power = d.normal;
-    ledger_.dissipated_friction += d.friction;
+    const ContactStage::DampingLoss damping = contacts_->damping_loss(floes_, dt);
+    ledger_.dissipated_normal += ledger_.damping_loss_ahead + damping.now;
+    ledger_.damping_loss_ahead = damping.later;
     ledger_.dissipated_friction += s.friction_loss;
     ledger_.flowed += dt * s.abs_power;
   }

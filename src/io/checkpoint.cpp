@@ -102,7 +102,7 @@ class Reader {
 
 void put_ledger(Writer& w, const EnergyLedger& l) {
   for (double v : {l.kinetic, l.potential, l.elastic, l.work_buoyancy, l.work_drag, l.work_boundary,
-                   l.dissipated_normal, l.dissipated_friction, l.flowed, l.initial_total, l.last_damping_power})
+                   l.dissipated_normal, l.dissipated_friction, l.flowed, l.initial_total, l.damping_loss_ahead})
     w.f64(v);
 }
 
@@ -110,7 +110,7 @@ EnergyLedger get_ledger(Reader& r) {
   EnergyLedger l;
   for (double* v : {&l.kinetic, &l.potential, &l.elastic, &l.work_buoyancy, &l.work_drag, &l.work_boundary,
                     &l.dissipated_normal, &l.dissipated_friction, &l.flowed, &l.initial_total,
-                    &l.last_damping_power})
+                    &l.damping_loss_ahead})
     *v = r.f64();
   return l;
 }

@@ -16,7 +16,7 @@
 
 namespace pancake {
 
-inline constexpr std::uint32_t checkpoint_version = 2;  // 2: the ledger keeps the last dashpot power
+inline constexpr std::uint32_t checkpoint_version = 3;  // 3: the ledger keeps the dashpot loss of the next half kick
 
 struct CheckpointState {
   // the scene it belongs to: a resumed run refuses another scene

@@ -64,7 +64,25 @@ TEST(ContactLaw, NeverPullsAndCapsFriction) {
   EXPECT_NEAR(t.norm(), 0.5, 1e-12);
   EXPECT_LT(t.y(), 0.0);
   EXPECT_TRUE(f.slipping);
-  EXPECT_TRUE(f.sliding);  // the ledger takes the work of the capped force against the slip
+  EXPECT_TRUE(f.sliding);
+  // the spring went from nothing to the cap (0.5 N, 0.5^2 / 1200 J stored) while the floes
+  // moved 0.05 m: the work of the force at the step's middle, 0.25 N x 0.05 m, less what the
+  // spring keeps, is lost, and never more than the cap over the whole stretch
+  EXPECT_NEAR(f.friction_loss, 0.25 * 0.05 - 0.25 / 1200.0, 1e-15);
+  EXPECT_LT(f.friction_loss, 0.5 * 0.05);
+
+  // the next step slides on at the cap: the cap times the stretch is lost, the spring keeps
+  // its energy
+  f = contact_point_force(law, cp, 0.0, a, b_slide, 1e-2, false, t);
+  EXPECT_TRUE(f.sliding);
+  EXPECT_NEAR(f.friction_loss, 0.5 * 0.05, 1e-15);
+
+  // below the cap the spring only stores: nothing is lost
+  const BodyMotion b_creep{Vec3(1, 0, 0), Vec3(0, 0.01, 0), Vec3::Zero(), Vec3(0, 0.01, 0), Vec3::Zero()};
+  t.setZero();
+  f = contact_point_force(law, cp, 0.0, a, b_creep, 1e-3, false, t);
+  EXPECT_FALSE(f.slipping);
+  EXPECT_EQ(f.friction_loss, 0.0);
 }
 
 TEST(ContactLaw, StoredTangentialForceTurnsWithTheContact) {

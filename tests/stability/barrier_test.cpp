@@ -154,8 +154,9 @@ TEST(Barrier, ObliqueImpactAt5MetresPerSecond) {
   EXPECT_GT(w.ledger().dissipated_friction, 0.0);
 }
 
-// fails: energy error -5.52e-03 at the default dt 0.842 ms (goal 1e-3); first order in dt (-2.7e-3, -1.4e-3, -6.8e-4 at dt/2, /4, /8): the friction/slip ledger
-TEST(Barrier, DISABLED_ObliqueImpactAt5MetresPerSecondBalancesEnergy) {
+// the slip ledger books the work of the force at the middle of each step, as the kicks apply
+// it: -1.5e-4 at the default dt, second order (-3.6e-5, -6.2e-6, -1.2e-6 at dt/2, /4, /8)
+TEST(Barrier, ObliqueImpactAt5MetresPerSecondBalancesEnergy) {
   World w(oblique_scene(5.0));
   Watch watch(w);
   watch.run_until(0.2);

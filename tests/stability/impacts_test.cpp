@@ -137,8 +137,9 @@ TEST(Impact, ObliqueRimAt5MetresPerSecond) {
   EXPECT_GT(w.ledger().dissipated_friction, 0.0) << "the oblique impact did not slip";
 }
 
-// fails: energy error -2.67e-03 at the default dt 0.842 ms (goal 1e-3); first order in dt (-1.26e-03 at dt/2, -5.6e-04 at dt/4): the friction/slip ledger
-TEST(Impact, DISABLED_ObliqueRimAt5MetresPerSecondBalancesEnergy) {
+// -2.4e-4 at the default dt (it was -2.7e-3 and first order while the slip was booked with
+// the velocities after the step's last kick)
+TEST(Impact, ObliqueRimAt5MetresPerSecondBalancesEnergy) {
   World w(oblique_rim_scene(5.0));
   Watch watch(w);
   watch.run_until(0.3);
@@ -190,11 +191,11 @@ TEST(Impact, DISABLED_ObliqueTiltedRimOntoFlatFloeBalancesEnergy) {
   EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
 }
 
-// fails: worst mid-contact imbalance 1.55e-03 of the 732 J the collision moves (goal 1e-3), -3e-4 at
-// the end. It was 6.4e-02 (the first contact step booked 96 J of dashpot loss while kinetic +
-// elastic fell 50 J) until the ledger booked each dashpot force's loss half in each of the two
-// half kicks it acts through.
-TEST(Impact, DISABLED_LedgerBalancesAtEveryStepOfADampedCollision) {
+// The dashpot's loss is booked with each half kick as it happens (ContactStage::damping_loss):
+// worst step 3.1e-4 of the 732 J the collision moves. Booked whole with the step that
+// evaluated the force it was 6.4e-2; booked half per step with the velocities after the kick,
+// 1.55e-3 (the first contact step, where the kick's own change of velocity is largest).
+TEST(Impact, LedgerBalancesAtEveryStepOfADampedCollision) {
   // SPEC §5: the balance is accounted every step and written with every row of the series,
   // so the goal holds at every step, not only once the contact is over: the worst
   // |imbalance| during a 5 m/s head-on collision, over the energy that has flowed by its

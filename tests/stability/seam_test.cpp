@@ -105,8 +105,8 @@ TEST(Seam, CrowdInTheNarrowestPeriodicDomain) {
   EXPECT_GT(watch.max_overlap, 0.0);
 }
 
-// fails: energy error -5.70e-03 at the default dt 0.842 ms (goal 1e-3; 4115 J flowed): friction slips in most of the collisions and the slip ledger is first order in dt (Barrier.DISABLED_ObliqueImpactAt5MetresPerSecondBalancesEnergy)
-TEST(Seam, DISABLED_CrowdInTheNarrowestPeriodicDomainBalancesEnergy) {
+// friction slips in most of the collisions: -2.5e-4 of the 4115 J flowed at the default dt
+TEST(Seam, CrowdInTheNarrowestPeriodicDomainBalancesEnergy) {
   World w(narrow_crowd(3.0));
   Watch watch(w);
   watch.run_until(1.0);
