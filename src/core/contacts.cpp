@@ -49,12 +49,12 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   for (std::uint32_t a = 0; a < n; ++a) {
     for (; k < nc && candidates_[k].a == a; ++k)
       if (candidate_geometry_[k].count > 0)
-        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k]});
+        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k], 0});
     if (barrier_x_ && !floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
       ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
-      if (g.count > 0) active_.push_back({a, 0, true, 0.0, g});
+      if (g.count > 0) active_.push_back({a, 0, true, 0.0, g, 0});
     }
   }
 }
@@ -80,71 +80,107 @@ void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_
 
 }  // namespace
 
+void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
+                                    const std::vector<Vec3>& angular_velocity, double dt) {
+  const Active& c = active_[k];
+  const std::uint32_t id_a = floes.id[c.a];
+  const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
+
+  ContactRecord& rec = next_history_[k];
+  rec = ContactRecord{};
+  rec.id_a = id_a;
+  rec.id_b = id_b;
+  rec.count = static_cast<std::uint8_t>(c.geometry.count);
+  // last step's record of this pair: the history is sorted by ids, as the contacts are
+  const auto h = std::lower_bound(history_.begin(), history_.end(), rec, [](const ContactRecord& x, const ContactRecord& y) {
+    return key_less(x.id_a, x.id_b, y.id_a, y.id_b);
+  });
+  std::uint8_t was_touching = 0;
+  if (h != history_.end() && h->id_a == id_a && h->id_b == id_b) {
+    remap_tangential(*h, c.geometry.count, rec.tangential);
+    // a change of point layout keeps the contact, not its points
+    was_touching = h->count == c.geometry.count ? h->touching : 0xFF;
+  }
+
+  const BodyMotion ma{floes.position[c.a], velocity[c.a], angular_velocity[c.a], floes.velocity[c.a],
+                      floes.angular_velocity[c.a]};
+  BodyMotion mb{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  double m_eff = mass_.translational_mass;
+  if (!c.barrier) {
+    mb = {floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0), velocity[c.b], angular_velocity[c.b],
+          floes.velocity[c.b], floes.angular_velocity[c.b]};
+    const bool fa = floes.fixed[c.a], fb = floes.fixed[c.b];
+    if (!fa && !fb) m_eff = 0.5 * mass_.translational_mass;
+  }
+  const double viscosity = law_.viscosity(m_eff);
+
+  for (int p = 0; p < c.geometry.count; ++p) {
+    const ContactPoint& cp = c.geometry.points[p];
+    const bool new_point = !(was_touching & (1u << p));
+    // the record keeps each point's spring per unit weight, so that a point whose share of
+    // the contact changes (the face manifold handing over to the single point) keeps a
+    // spring of matching stiffness and finite energy
+    Vec3 tangential = cp.weight * rec.tangential[p];
+    const PointForce f = contact_point_force(law_, cp, viscosity, ma, mb, dt, new_point, tangential);
+    rec.tangential[p] = cp.weight > 0.0 ? Vec3(tangential / cp.weight) : Vec3::Zero();
+    if (cp.overlap > 0.0) rec.touching |= static_cast<std::uint8_t>(1u << p);
+    PointResult& r = results_[c.first_result + static_cast<std::size_t>(p)];
+    r.force_on_b = f.force_on_b;
+    r.torque_on_a = (cp.point - ma.centre).cross(f.force_on_b);
+    r.torque_on_b = (cp.point - mb.centre).cross(f.force_on_b);
+    r.elastic_energy = f.elastic_energy;
+    r.damping_force = f.damping_force;
+    r.damping_power = f.damping_force * f.approach_speed;
+    r.step_approach = -(mb.step_velocity_at(cp.point) - ma.step_velocity_at(cp.point)).dot(cp.normal);
+    r.friction_loss = f.friction_loss;
+    const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
+    r.abs_power = std::abs(f.force_on_b.dot(u));
+  }
+}
+
 void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                                 const std::vector<Vec3>& angular_velocity, double dt) {
+  const std::size_t nc = active_.size();
+  next_history_.resize(nc);
+  std::size_t points = 0;
+  for (Active& c : active_) {
+    c.first_result = points;
+    points += static_cast<std::size_t>(c.geometry.count);
+  }
+  results_.resize(points);
+
+  // each contact's forces on their own, on any thread
+#pragma omp parallel for schedule(static) if (nc >= parallel_min_floes)
+  for (std::size_t k = 0; k < nc; ++k) evaluate_contact(k, floes, velocity, angular_velocity, dt);
+
+  // then summed into the floes and the step's totals in contact order, as one thread would:
+  // the bits do not depend on the thread count
   stats_ = ContactStepStats{};
-  next_history_.clear();
   dissipating_.clear();
-  std::size_t h = 0;  // cursor into last step's history, which is sorted by ids
-
-  for (const Active& c : active_) {
-    const std::uint32_t id_a = floes.id[c.a];
-    const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
-
-    ContactRecord rec;
-    rec.id_a = id_a;
-    rec.id_b = id_b;
-    rec.count = static_cast<std::uint8_t>(c.geometry.count);
-    while (h < history_.size() && key_less(history_[h].id_a, history_[h].id_b, id_a, id_b)) ++h;
-    std::uint8_t was_touching = 0;
-    if (h < history_.size() && history_[h].id_a == id_a && history_[h].id_b == id_b) {
-      remap_tangential(history_[h], c.geometry.count, rec.tangential);
-      // a change of point layout keeps the contact, not its points
-      was_touching = history_[h].count == c.geometry.count ? history_[h].touching : 0xFF;
-    }
-
-    const BodyMotion ma{floes.position[c.a], velocity[c.a], angular_velocity[c.a], floes.velocity[c.a],
-                        floes.angular_velocity[c.a]};
-    BodyMotion mb{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-    double m_eff = mass_.translational_mass;
-    if (!c.barrier) {
-      mb = {floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0), velocity[c.b], angular_velocity[c.b],
-            floes.velocity[c.b], floes.angular_velocity[c.b]};
-      const bool fa = floes.fixed[c.a], fb = floes.fixed[c.b];
-      if (!fa && !fb) m_eff = 0.5 * mass_.translational_mass;
-    }
-    const double viscosity = law_.viscosity(m_eff);
-
+  for (std::size_t k = 0; k < nc; ++k) {
+    const Active& c = active_[k];
+    const ContactRecord& rec = next_history_[k];
     for (int p = 0; p < c.geometry.count; ++p) {
       const ContactPoint& cp = c.geometry.points[p];
-      const bool new_point = !(was_touching & (1u << p));
-      // the record keeps each point's spring per unit weight, so that a point whose share of
-      // the contact changes (the face manifold handing over to the single point) keeps a
-      // spring of matching stiffness and finite energy
-      Vec3 tangential = cp.weight * rec.tangential[p];
-      const PointForce f = contact_point_force(law_, cp, viscosity, ma, mb, dt, new_point, tangential);
-      rec.tangential[p] = cp.weight > 0.0 ? Vec3(tangential / cp.weight) : Vec3::Zero();
-      if (cp.overlap > 0.0) rec.touching |= static_cast<std::uint8_t>(1u << p);
-      floes.force[c.a] -= f.force_on_b;
-      floes.torque[c.a] -= (cp.point - ma.centre).cross(f.force_on_b);
+      const PointResult& r = results_[c.first_result + static_cast<std::size_t>(p)];
+      floes.force[c.a] -= r.force_on_b;
+      floes.torque[c.a] -= r.torque_on_a;
       if (c.barrier) {
-        stats_.barrier_force += f.force_on_b.x();
+        stats_.barrier_force += r.force_on_b.x();
       } else {
-        floes.force[c.b] += f.force_on_b;
-        floes.torque[c.b] += (cp.point - mb.centre).cross(f.force_on_b);
+        floes.force[c.b] += r.force_on_b;
+        floes.torque[c.b] += r.torque_on_b;
       }
-      const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
-      stats_.elastic_energy += f.elastic_energy;
-      stats_.damping_power += f.damping_force * f.approach_speed;
-      if (f.damping_force != 0.0)
-        dissipating_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, f.damping_force,
-                                -(mb.step_velocity_at(cp.point) - ma.step_velocity_at(cp.point)).dot(cp.normal)});
-      stats_.friction_loss += f.friction_loss;
-      stats_.abs_power += std::abs(f.force_on_b.dot(u));
+      stats_.elastic_energy += r.elastic_energy;
+      stats_.damping_power += r.damping_power;
+      if (r.damping_force != 0.0)
+        dissipating_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, r.damping_force, r.step_approach});
+      stats_.friction_loss += r.friction_loss;
+      stats_.abs_power += r.abs_power;
       if (cp.overlap > stats_.max_overlap) {
         stats_.max_overlap = cp.overlap;
-        stats_.worst_a = id_a;
-        stats_.worst_b = id_b;
+        stats_.worst_a = rec.id_a;
+        stats_.worst_b = rec.id_b;
       }
     }
     // passing through: core disks that cut each other have no closest direction left to push
@@ -152,11 +188,10 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
     // a floe is passing through once its centre reaches the wall
     const bool through = c.barrier ? floes.position[c.a].x() >= *barrier_x_ : c.geometry.cores_intersect;
     if (through && stats_.interpenetrations++ == 0) {
-      stats_.cut_a = id_a;
-      stats_.cut_b = id_b;
+      stats_.cut_a = rec.id_a;
+      stats_.cut_b = rec.id_b;
     }
     ++stats_.contacts;
-    next_history_.push_back(rec);
   }
   history_.swap(next_history_);
 }

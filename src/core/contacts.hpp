@@ -92,7 +92,16 @@ class ContactStage {
     bool barrier;
     double shift_y;
     ContactGeometry geometry;
+    std::size_t first_result;  // its points' place in results_
   };
+  // what one contact point contributes, kept until the in-order sum
+  struct PointResult {
+    Vec3 force_on_b, torque_on_a, torque_on_b;  // N, N m (a gets minus its torque)
+    double elastic_energy, damping_force, damping_power, step_approach, friction_loss, abs_power;
+  };
+  // the forces of active contact k into results_ and its record into next_history_[k]
+  void evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
+                        const std::vector<Vec3>& angular_velocity, double dt);
 
   ContactLaw law_;
   FloeShape shape_;
@@ -103,6 +112,7 @@ class ContactStage {
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;
+  std::vector<PointResult> results_;
   // contact points whose dashpots act: their force along the normal
   struct DissipatingPoint {
     std::uint32_t a, b;
