@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/broad_phase.hpp"
+#include "core/neighbour_list.hpp"
 #include "core/effects/buoyancy.hpp"
 #include "core/effects/drag.hpp"
 #include "core/effects/waves.hpp"
@@ -81,6 +82,31 @@ void BM_BroadPhase(benchmark::State& state) {
                  " pairs_per_floe=" + std::to_string(static_cast<double>(pairs.size()) / positions.size()));
 }
 BENCHMARK(BM_BroadPhase)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// neighbour list between rebuilds (what a step costs while no floe has moved half the skin):
+// the layer jiggles by 5 mm, every call filters the list; items = floes
+void BM_NeighbourList(benchmark::State& state) {
+  const std::vector<Vec3> still = layer(static_cast<double>(state.range(0)));
+  const FloeShape shape = paper_floe();
+  const double reach = 2.0 * shape.outer_radius();
+  NeighbourList list(reach, 8.75, 0.1 * reach);
+  std::vector<std::uint32_t> ids(still.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::uint32_t>(i);
+  std::vector<Vec3> moved = still;
+  for (std::size_t i = 0; i < moved.size(); ++i) moved[i].x() += (i % 2 ? 0.005 : -0.005);
+  std::vector<CandidatePair> pairs;
+  list.find_pairs(still, ids, pairs);  // built once, warm
+  bool flip = false;
+  for (auto _ : state) {
+    list.find_pairs(flip ? moved : still, ids, pairs);
+    flip = !flip;
+    benchmark::DoNotOptimize(pairs.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(still.size()));
+  state.SetLabel("floes=" + std::to_string(still.size()) + " rebuilds=" + std::to_string(list.rebuilds()));
+}
+BENCHMARK(BM_NeighbourList)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 // narrow phase, one configuration per benchmark; items = contact evaluations
 Vec3 tilted_axis(double degrees) {
