@@ -17,10 +17,10 @@
 # What differs (same physics, different bookkeeping): pancake integrates full 3-D rigid-body
 # rotation with quaternions (Walton-Braun predictor-corrector), keeps the energy ledger
 # (kinetic, elastic, dissipated normal and by friction) every step, checks the state's health
-# every step, rebuilds its cell grid every step (no Verlet skin), and predicts the velocity at
-# the force time by half a kick; LAMMPS (gran/hooke/history + nve/sphere) uses a neighbour
-# list with a skin rebuilt only when needed, updates only the angular velocity (spheres need no
-# orientation) and keeps no ledger.
+# every step, and predicts the velocity at the force time by half a kick; LAMMPS
+# (gran/hooke/history + nve/sphere) updates only the angular velocity (spheres need no
+# orientation) and keeps no ledger. Both keep a neighbour list with a skin, rebuilt only when
+# a particle has moved half of it.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
