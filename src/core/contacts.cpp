@@ -12,6 +12,9 @@ namespace {
 // than touch-candidates
 constexpr double skin_fraction = 0.1;
 
+// contacts handed to a thread at a time
+constexpr int contact_chunk = 32;
+
 }  // namespace
 
 ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const MassModel& mass,
@@ -28,8 +31,11 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   const std::size_t nc = candidates_.size();
   candidate_geometry_.resize(nc);
 
-  // narrow phase: each candidate on its own, so threads cannot change the result
-#pragma omp parallel for schedule(static) if (nc >= parallel_min_floes)
+  // narrow phase: each candidate on its own, so threads cannot change the result. Handed out
+  // in small chunks as threads come free: a pile's pairs (face manifolds, several times the
+  // cost of a rim contact) sit unevenly among the slots (for a long while the pile holds the
+  // older, lower ids), so equal halves of the list are not equal work
+#pragma omp parallel for schedule(dynamic, contact_chunk) if (nc >= parallel_min_floes)
   for (std::size_t k = 0; k < nc; ++k) {
     const CandidatePair& p = candidates_[k];
     if (floes.fixed[p.a] && floes.fixed[p.b]) {
@@ -149,8 +155,8 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
   }
   results_.resize(points);
 
-  // each contact's forces on their own, on any thread
-#pragma omp parallel for schedule(static) if (nc >= parallel_min_floes)
+  // each contact's forces on their own, on any thread (in chunks, as the narrow phase)
+#pragma omp parallel for schedule(dynamic, contact_chunk) if (nc >= parallel_min_floes)
   for (std::size_t k = 0; k < nc; ++k) evaluate_contact(k, floes, velocity, angular_velocity, dt);
 
   // then summed into the floes and the step's totals in contact order, as one thread would:
