@@ -55,12 +55,12 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   for (std::uint32_t a = 0; a < n; ++a) {
     for (; k < nc && candidates_[k].a == a; ++k)
       if (candidate_geometry_[k].count > 0)
-        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k], 0});
+        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k], 0, Vec3::Zero()});
     if (barrier_x_ && !floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
       ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
-      if (g.count > 0) active_.push_back({a, 0, true, 0.0, g, 0});
+      if (g.count > 0) active_.push_back({a, 0, true, 0.0, g, 0, Vec3::Zero()});
     }
   }
 }
@@ -88,7 +88,7 @@ void remap_tangential(const ContactRecord& old, int count, std::array<Vec3, max_
 
 void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
                                     const std::vector<Vec3>& angular_velocity, double dt) {
-  const Active& c = active_[k];
+  Active& c = active_[k];
   const std::uint32_t id_a = floes.id[c.a];
   const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
 
@@ -142,6 +142,21 @@ void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, cons
     const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
     r.abs_power = std::abs(f.force_on_b.dot(u));
   }
+
+  // the hand-over's couple: the springs' energies of the whole manifold and of the single
+  // point, each at full weight
+  const ContactGeometry& g = c.geometry;
+  c.couple_on_a.setZero();
+  if (g.blend_rate > 0.0 && g.manifold_share > 0.0) {
+    double manifold = 0.0;
+    for (int p = 0; p < g.manifold_points; ++p) {
+      const double d = std::max(0.0, g.points[p].overlap);
+      manifold += 0.5 * law_.stiffness_n * (g.points[p].weight / g.manifold_share) * d * d;
+    }
+    const double d = std::max(0.0, g.points[g.count - 1].overlap);
+    const double single = 0.5 * law_.stiffness_n * d * d;
+    c.couple_on_a = ((single - manifold) * g.blend_rate) * g.blend_axis;
+  }
 }
 
 void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
@@ -189,6 +204,8 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
         stats_.worst_b = rec.id_b;
       }
     }
+    floes.torque[c.a] += c.couple_on_a;
+    if (!c.barrier) floes.torque[c.b] -= c.couple_on_a;
     // passing through: core disks that cut each other have no closest direction left to push
     // apart along; against the barrier the normal stays +x however deep the overlap, so there
     // a floe is passing through once its centre reaches the wall

@@ -93,6 +93,7 @@ class ContactStage {
     double shift_y;
     ContactGeometry geometry;
     std::size_t first_result;  // its points' place in results_
+    Vec3 couple_on_a = Vec3::Zero();  // N m, the hand-over's couple (ContactGeometry::blend_rate)
   };
   // what one contact point contributes, kept until the in-order sum
   struct PointResult {

@@ -456,6 +456,13 @@ double single_point_share(double angle, double face_angle) {
   return s * s * (3.0 - 2.0 * s);
 }
 
+// d(single_point_share)/d(angle), 1/rad
+double single_point_share_rate(double angle, double face_angle) {
+  const double half = 0.5 * face_angle;
+  const double s = (angle - half) / half;
+  return s > 0.0 && s < 1.0 ? 6.0 * s * (1.0 - s) / half : 0.0;
+}
+
 // the same from the cosine of the angle off face to face, with the trigonometry only where the
 // two hand over (cos(face/2) = sqrt((1 + cos face)/2))
 double single_point_share_cos(double cos_off, double parallel_cos) {
@@ -645,6 +652,18 @@ ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane
         ContactPoint s = single;
         s.weight = share;
         g.points[g.count++] = s;
+        // the hand-over's couple: theta = acos |a_x|; turning the floe by e changes a by
+        // e x a and theta by -sign(a_x) e . (a x e_x) / sin(theta)
+        const double c = std::min(1.0, std::abs(a.axis.x()));
+        const Vec3 axe = a.axis.cross(ex);
+        const double sin_theta = axe.norm();
+        const double rate = single_point_share_rate(std::acos(c), std::acos(std::clamp(parallel_cos, -1.0, 1.0)));
+        if (rate > 0.0 && sin_theta > 0.0) {
+          g.manifold_points = 4;
+          g.manifold_share = 1.0 - share;
+          g.blend_rate = rate;
+          g.blend_axis = std::copysign(1.0, a.axis.x()) * axe / sin_theta;
+        }
       }
       return g;
     }

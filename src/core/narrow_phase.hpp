@@ -63,6 +63,18 @@ struct ContactGeometry {
   std::array<ContactPoint, max_contact_points> points{};
   bool cores_intersect = false;  // the core disks themselves interpenetrate: a numerical failure
   double distance = 0.0;         // distance between the core disks
+
+  // While a manifold hands over to the single point, the contact's energy is the blend
+  // (1 - s) U_manifold + s U_single with a share s(theta) that depends on the floe's turn
+  // alone; the couple -(U_single - U_manifold) ds/d(turn) does the work of changing s, which
+  // the points' forces do not. Set for the barrier's hand-over (blend_rate 0 otherwise): the
+  // couple on floe a is (U_single - U_manifold) blend_rate blend_axis, where the manifold is
+  // points[0 .. manifold_points) with their weights over manifold_share = 1 - s, and the
+  // single point is the last.
+  int manifold_points = 0;
+  double manifold_share = 0.0;
+  double blend_rate = 0.0;       // ds/dtheta, 1/rad
+  Vec3 blend_axis = Vec3::Zero();  // unit; turning a about it by e lowers theta by e
 };
 
 // Contact between floes a and b (b's centre already shifted across the periodic seam).

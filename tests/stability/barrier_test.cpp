@@ -95,8 +95,11 @@ TEST(Barrier, TiltedFloeEdgeOnAt5MetresPerSecond) {
   EXPECT_LT(w.floes().velocity[0].x(), 0.0) << "the floe did not bounce off";
 }
 
-// fails: overlap 0.0793 m (95% of r2) vs the 1-DOF undamped bound 0.0723 m at m* = 35.0 kg; the same impact with e = 1, mu = 0 leaves the wall with 1393.7 J of the 1373.8 J it brought (+5.3e-3, not converging in dt)
-TEST(Barrier, DISABLED_TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
+// The floe turns flat against the wall within the contact, through the face manifold's
+// hand-over to the single point: 0.0713 m against the bound 0.0723 m, and with e = 1, mu = 0
+// it leaves with 1373.98 J of 1373.75 J (+1.7e-4) since the hand-over's couple does the work
+// of changing the blend. Without the couple: 0.0793 m and +5.3e-3, not converging in dt.
+TEST(Barrier, TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
   // The lever arm of the wall's normal force (along x) about the centre is the height of the
   // contact point below it, r1 sin(t): the effective mass along the normal is
   // 1/m* = 1/m + (r1 sin t)^2 / Ixx. The viscosity, set for m, gives m* a damping ratio
@@ -120,7 +123,10 @@ TEST(Barrier, DISABLED_TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
   EXPECT_NEAR(elastic.ledger().kinetic / k0, 1.0, energy_tolerance);
 }
 
-// fails: energy error -2.31e-02 at the default dt (goal 1e-3), not converging (-2.19e-02 at dt/8); -2.21e-02 with mu = 0: the dashpot ledger of a contact that turns the floe
+// fails: energy error -2.14e-03 at the default dt (goal 1e-3), -1.01e-03 at dt/8; with mu = 0
+// -7.4e-4 at dt, +1.8e-4 at dt/8 (it was -2.3e-2 before the hand-over's couple). What remains
+// is friction's: the springs of the manifold's points are kept per unit weight, so as the
+// hand-over moves weight between points their energy changes without work
 TEST(Barrier, DISABLED_TiltedFloeEdgeOnBalancesEnergy) {
   World w(tilted_scene(5.0, paper_e, paper_mu));
   Watch watch(w);
