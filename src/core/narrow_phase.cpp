@@ -609,7 +609,26 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   const double cos_off = std::min(std::min(1.0, std::abs(cos_ab)), std::clamp(mean.dot(n), -1.0, 1.0));
   const double share = single_point_share_cos(cos_off, std::clamp(parallel_cos, -1.0, 1.0));
   if (share < 1.0 && face_manifold(a, r2a, b, r2b, mean, mean, 1.0 - share, g)) {
-    if (share > 0.0) g.points[g.count++] = {single.point, single.normal, single.overlap, share};
+    if (share > 0.0) {
+      const int manifold = g.count;
+      g.points[g.count++] = {single.point, single.normal, single.overlap, share};
+      // the hand-over's couple, where the angle between the axes sets the share (theta =
+      // acos |a . b|: turning a by e changes it by -sign(a . b) e . (a x b) / sin(theta), b
+      // the other way). Where the angle between the mean axis and n sets it (floes sliding
+      // apart side by side) the share moves with the positions too; that part has no couple.
+      const Vec3 axb = a.axis.cross(b.axis);
+      const double sin_theta = axb.norm();
+      if (std::abs(cos_ab) <= mean.dot(n) && sin_theta > 0.0) {
+        const double rate = single_point_share_rate(std::acos(std::min(1.0, std::abs(cos_ab))),
+                                                    std::acos(std::clamp(parallel_cos, -1.0, 1.0)));
+        if (rate > 0.0) {
+          g.manifold_points = manifold;
+          g.manifold_share = 1.0 - share;
+          g.blend_rate = rate;
+          g.blend_axis = std::copysign(1.0, cos_ab) * axb / sin_theta;
+        }
+      }
+    }
     return g;
   }
   g.count = 1;

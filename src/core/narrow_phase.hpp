@@ -67,10 +67,10 @@ struct ContactGeometry {
   // While a manifold hands over to the single point, the contact's energy is the blend
   // (1 - s) U_manifold + s U_single with a share s(theta) that depends on the floe's turn
   // alone; the couple -(U_single - U_manifold) ds/d(turn) does the work of changing s, which
-  // the points' forces do not. Set for the barrier's hand-over (blend_rate 0 otherwise): the
-  // couple on floe a is (U_single - U_manifold) blend_rate blend_axis, where the manifold is
-  // points[0 .. manifold_points) with their weights over manifold_share = 1 - s, and the
-  // single point is the last.
+  // the points' forces do not. Set where the turn alone sets the share (blend_rate 0
+  // otherwise): the couple on floe a is (U_single - U_manifold) blend_rate blend_axis, and b
+  // gets minus it; the manifold is points[0 .. manifold_points) with their weights over
+  // manifold_share = 1 - s, and the single point is the last.
   int manifold_points = 0;
   double manifold_share = 0.0;
   double blend_rate = 0.0;       // ds/dtheta, 1/rad

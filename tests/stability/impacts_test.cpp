@@ -182,7 +182,7 @@ TEST(Impact, ObliqueTiltedRimOntoFlatFloeAt5MetresPerSecond) {
   EXPECT_GT(w.floes().position[1].z(), w.floes().position[0].z());
 }
 
-// fails: energy error +3.39e-02 at the default dt (goal 1e-3), not converging (+3.6e-2 ... +4.1e-2 down to dt/8); +6.3e-02 with mu = 0: the dashpot ledger of a contact that turns the floes
+// fails: energy error +1.53e-02 at the default dt (goal 1e-3; +3.4e-2 before the hand-over's couple): the face manifold of a contact that turns the floes is not conservative
 TEST(Impact, DISABLED_ObliqueTiltedRimOntoFlatFloeBalancesEnergy) {
   World w(tilted_rim_scene(5.0, paper_e, paper_mu));
   Watch watch(w);

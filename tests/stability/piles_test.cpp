@@ -111,14 +111,14 @@ TEST(Stack, DISABLED_ThreeNearParallelFloesComeToRestCompletely) {
   expect_stack_settles("3 near-parallel floes, strict rest", 3, 0.0, 7.0, 1e-4, 1e-3);
 }
 
-// fails: 6 floes offset 0.1 m: the top floe tilts past 8 deg (axis z 0.938 at 1.01 s, 0.841 at 1.18 s), slides off and falls (26.3 m/s at 4 s); ledger imbalance +143 J at 1.01 s, +547 J at 1.18 s, +265 J after; energy error 3.17e-03 of 8.4e4 J flowed
+// fails: 6 floes offset 0.1 m (every partial stack's centre of mass over the floe below it: statically stable): the top floe tilts past 8 deg, slides off and falls (22.9 m/s at 4 s); the energy error is now -5.2e-4 (it was +3.2e-3, with +547 J at the hand-over, before the hand-over's couple)
 TEST(Stack, DISABLED_SixNearParallelOffsetFloesComeToRest) {
   // six floes, each offset 0.1 m sideways (the stack's centre of mass stays over the
   // base: the offsets turn by 60 degrees from floe to floe); a rafted pile's common case
   expect_stack_settles("6 near-parallel offset floes", 6, 0.1, 4.0, 1e-2, inf);
 }
 
-// fails: energy error 1.17e-01 of 365.6 J flowed (goal 1e-3); frictionless elastic floe sliding at 0.3 m/s over a fixed one: ledger imbalance +3.3 J at 1.03 s (offset 0.34 m, tilt 4.7 deg) and +42.8 J at 1.20 s (offset 0.43 m, tilt 8.1 deg: manifold to single point), kinetic 5.0 J -> 47.7 J
+// fails: worst energy error 9.7e-02 (goal 1e-3; 0.117 before the hand-over's couple); frictionless elastic floe sliding at 0.3 m/s over a fixed one gains energy as it tips off the edge: before the couple +3.3 J at 1.03 s (offset 0.34 m, tilt 4.7 deg, the manifold alone) and +42.8 J at 1.20 s (offset 0.43 m, tilt 8.1 deg); the manifold's forces all act along the mean axis and its overlap region's edge carries energy without a force
 TEST(FaceContact, DISABLED_FrictionlessSlideOffTheEdgeConservesEnergy) {
   // e = 1, mu = 0: nothing dissipates, gravity and the contact spring are the only forces,
   // so kinetic + potential + elastic is conserved; the floe slides at constant speed until

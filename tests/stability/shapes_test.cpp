@@ -98,7 +98,7 @@ TEST(ThickFloe, TiltedDropOntoAnother) {
   expect_tilted_drop("thick d/h=2 tilted 20 deg drop", 1.0, 0.5, 20.0, 0.01, 3.0, false);
 }
 
-// fails: after 3 s the thick floe rests tilted 5.3 deg (axis z 0.995799) on the fixed one, and the energy error is +6.69e-02 of 1216 J flowed (goal 1e-3)
+// fails: after 3 s the thick floe rests tilted 4.1 deg (axis z 0.997476) on the fixed one, 25% deeper than its weight over k; energy error -3.18e-03 of what flowed (goal 1e-3; 5.3 deg and +6.7e-2 before the hand-over's couple)
 TEST(ThickFloe, DISABLED_TiltedDropOntoAnotherComesToRestFlat) {
   expect_tilted_drop("thick d/h=2 tilted 20 deg drop, rest", 1.0, 0.5, 20.0, 0.01, 3.0);
 }

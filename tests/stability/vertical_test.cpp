@@ -62,7 +62,7 @@ void expect_vertical_drop(bool settle) {
 
 TEST(Vertical, StandingFloeFallsOntoAnother) { expect_vertical_drop(false); }
 
-// fails: after 5 s the floe lies tilted 3.9 deg (axis z 0.997632) on the fixed one, and the energy error is +7.53e-02 of 1669 J flowed (goal 1e-3)
+// fails: after 5 s the floe lies tilted 3.3 deg (axis z 0.99835) on the fixed one, and the energy error is -3.66e-03 (goal 1e-3; 3.9 deg and +7.5e-2 before the hand-over's couple)
 TEST(Vertical, DISABLED_StandingFloeFallsOntoAnotherAndSettlesFlat) { expect_vertical_drop(true); }
 
 }  // namespace
