@@ -136,7 +136,6 @@ void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, cons
     r.torque_on_b = (cp.point - mb.centre).cross(f.force_on_b);
     r.elastic_energy = f.elastic_energy;
     r.damping_force = f.damping_force;
-    r.damping_power = f.damping_force * f.approach_speed;
     r.step_approach = -(mb.step_velocity_at(cp.point) - ma.step_velocity_at(cp.point)).dot(cp.normal);
     r.friction_loss = f.friction_loss;
     const Vec3 u = mb.velocity_at(cp.point) - ma.velocity_at(cp.point);
@@ -193,7 +192,6 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
         floes.torque[c.b] += r.torque_on_b;
       }
       stats_.elastic_energy += r.elastic_energy;
-      stats_.damping_power += r.damping_power;
       if (r.damping_force != 0.0)
         dissipating_.push_back({c.a, c.b, c.barrier, c.shift_y, cp.point, cp.normal, r.damping_force, r.step_approach});
       stats_.friction_loss += r.friction_loss;

@@ -42,7 +42,6 @@ struct ContactStepStats {
   std::size_t contacts = 0;           // touching pairs, barrier included
   double barrier_force = 0.0;         // N, x-force the floes push on the barrier with
   double elastic_energy = 0.0;        // J in the springs now
-  double damping_power = 0.0;         // W dissipated by the dashpots
   double friction_loss = 0.0;         // J dissipated by friction this step (cap shrinking, sliding)
   double abs_power = 0.0;             // W, sum of |F . u| over points (energy moving through contacts)
   std::size_t interpenetrations = 0;  // pairs passing through: core disks that intersect, or a floe whose centre reached the barrier
@@ -98,7 +97,7 @@ class ContactStage {
   // what one contact point contributes, kept until the in-order sum
   struct PointResult {
     Vec3 force_on_b, torque_on_a, torque_on_b;  // N, N m (a gets minus its torque)
-    double elastic_energy, damping_force, damping_power, step_approach, friction_loss, abs_power;
+    double elastic_energy, damping_force, step_approach, friction_loss, abs_power;
   };
   // the forces of active contact k into results_ and its record into next_history_[k]
   void evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
