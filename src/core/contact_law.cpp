@@ -85,87 +85,129 @@ double ContactLaw::viscosity(double m_eff) const {
   return 2.0 * damping_ratio * std::sqrt(stiffness_n * m_eff);
 }
 
-PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
-                               const BodyMotion& a, const BodyMotion& b, double dt,
-                               bool new_contact, Vec3& tangential) {
-  PointForce out;
-  const Vec3& n = cp.normal;
-  const double kn = cp.weight * law.stiffness_n;
-  const double kt = cp.weight * law.stiffness_t;
-
-  // velocity of b relative to a at the contact point
-  const Vec3 u = b.velocity_at(cp.point) - a.velocity_at(cp.point);
-  const double un = u.dot(n);
-  out.approach_speed = -un;
-
-  if (cp.overlap <= 0.0) {
-    // a manifold point that has lifted off: no force, the spring relaxes
-    tangential.setZero();
-    return out;
-  }
-
-  const double elastic = kn * cp.overlap;
-  double damping = -cp.weight * viscosity * un;
+NormalForce normal_point_force(const ContactLaw& law, double weight, double overlap, double un,
+                               double viscosity, double dt, bool new_contact) {
+  NormalForce out;
+  if (overlap <= 0.0) return out;
+  const double elastic = weight * law.stiffness_n * overlap;
+  double damping = -weight * viscosity * un;
   if (new_contact && un < 0.0) {
     // the force of this step stands for [t - dt/2, t + dt/2]; the contact began delta/|u_n|
     // ago, perhaps before t - dt/2 where the last step gave no force: weight by the time in
     // contact over dt (between 1/2 and 3/2), which makes the damping impulse right
-    damping *= (cp.overlap / (-un) + 0.5 * dt) / dt;
+    damping *= (overlap / (-un) + 0.5 * dt) / dt;
   }
-  const double fn = std::max(0.0, elastic + damping);
-  out.normal_force = fn;
-  out.damping_force = fn - elastic;
+  out.force = std::max(0.0, elastic + damping);
+  out.damping = out.force - elastic;
+  out.elastic_energy = 0.5 * elastic * overlap;
+  return out;
+}
 
+TangentialForce tangential_spring_force(const ContactLaw& law, const Vec3& n, double normal_force,
+                                        const Vec3& step_velocity, double dt, double part,
+                                        Vec3& tangential) {
+  TangentialForce out;
+  const double kt = law.stiffness_t;
+  if (!(kt > 0.0)) {
+    tangential.setZero();
+    return out;
+  }
   // keep the stored tangential force in the current tangent plane, with its magnitude
   const double old_mag = tangential.norm();
   tangential -= tangential.dot(n) * n;
   const double in_plane = tangential.norm();
   if (in_plane > 0.0) tangential *= old_mag / in_plane;
 
-  if (kt > 0.0) {
-    // the spring stretches by the tangential displacement over the step just taken
-    const Vec3 u_step = b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point);
-    const Vec3 displacement = dt * (u_step - u_step.dot(n) * n);
-    // a new contact has existed for delta / |u_n| of the step: only that much stretch counts
-    const double part = new_contact && un < 0.0 ? std::min(1.0, cp.overlap / (-un) / dt) : 1.0;
-    const Vec3 stretch = part * displacement;
-    // an elastic-perfectly-plastic slider: a cap that shrank (the normal force fell) first
-    // brings the spring down to it; then the step's stretch loads the spring, and what goes
-    // past the cap slides at the cap.
-    const double cap = law.friction * fn;
-    const Vec3 applied = tangential;  // the force of the last step, turned with the contact
-    double mag = tangential.norm();
-    if (mag > cap) {
-      tangential *= cap / mag;
-      out.slipping = true;
-    }
-    tangential -= kt * stretch;
-    mag = tangential.norm();
-    if (mag > cap) {
-      tangential *= cap / mag;
-      out.slipping = true;
-      out.sliding = true;
-    }
-    if (out.slipping || part < 1.0) {
-      // The pair of forces +-T does work T . (dt u_t) on the floes over the step's tangential
-      // displacement (all of it: the kicks apply this step's force over the whole half step,
-      // even to a contact that began inside it), with T at the middle of the step,
-      // (last + this) / 2, as the kicks apply it; what the spring does not keep of that work
-      // is lost to friction. A spring that neither slid nor shrank keeps all of it (the same
-      // sum is then exactly zero), so only slipping steps book a loss, and the booking is
-      // second order in dt. A spring that began inside the step stores only the stretch since
-      // then, k_t/2 |part d|^2 of the k_t/2 part |d|^2 the kick does on it: the difference,
-      // k_t/2 part (1 - part) |d|^2 = O(dt^2) once per contact, is booked here too.
-      out.friction_loss = -0.5 * (applied + tangential).dot(displacement) -
-                          (tangential.squaredNorm() - applied.squaredNorm()) / (2.0 * kt);
-    }
-    out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap + tangential.squaredNorm() / (2.0 * kt);
-  } else {
-    tangential.setZero();
-    out.elastic_energy = 0.5 * kn * cp.overlap * cp.overlap;
+  // the spring stretches by the tangential displacement over the step just taken; a new
+  // contact has existed for `part` of it: only that much stretch counts (a contact that no
+  // longer presses, normal_force 0, lets its spring go, and the loss is booked)
+  const Vec3 displacement = dt * (step_velocity - step_velocity.dot(n) * n);
+  const Vec3 stretch = part * displacement;
+  // an elastic-perfectly-plastic slider: a cap that shrank (the normal force fell) first
+  // brings the spring down to it; then the step's stretch loads the spring, and what goes
+  // past the cap slides at the cap.
+  const double cap = law.friction * normal_force;
+  const Vec3 applied = tangential;  // the force of the last step, turned with the contact
+  double mag = tangential.norm();
+  if (mag > cap) {
+    tangential *= cap / mag;
+    out.slipping = true;
   }
+  tangential -= kt * stretch;
+  mag = tangential.norm();
+  if (mag > cap) {
+    tangential *= cap / mag;
+    out.slipping = true;
+    out.sliding = true;
+  }
+  if (out.slipping || part < 1.0) {
+    // The pair of forces +-T does work T . (dt u_t) on the floes over the step's tangential
+    // displacement (all of it: the kicks apply this step's force over the whole half step,
+    // even to a contact that began inside it), with T at the middle of the step,
+    // (last + this) / 2, as the kicks apply it; what the spring does not keep of that work
+    // is lost to friction. A spring that neither slid nor shrank keeps all of it (the same
+    // sum is then exactly zero), so only slipping steps book a loss, and the booking is
+    // second order in dt. A spring that began inside the step stores only the stretch since
+    // then, k_t/2 |part d|^2 of the k_t/2 part |d|^2 the kick does on it: the difference,
+    // k_t/2 part (1 - part) |d|^2 = O(dt^2) once per contact, is booked here too.
+    out.friction_loss = -0.5 * (applied + tangential).dot(displacement) -
+                        (tangential.squaredNorm() - applied.squaredNorm()) / (2.0 * kt);
+  }
+  out.energy = tangential.squaredNorm() / (2.0 * kt);
+  out.force = tangential;
+  return out;
+}
 
-  out.force_on_b = fn * n + tangential;
+TwistMoment twist_spring_moment(const ContactLaw& law, double r1, double cap, double spin, double dt,
+                                double part, double& moment) {
+  TwistMoment out;
+  const double k = 0.5 * law.stiffness_t * r1 * r1;
+  if (!(k > 0.0)) {
+    moment = 0.0;
+    return out;
+  }
+  const double turn = dt * spin;
+  const double applied = moment;
+  bool slipping = false;
+  moment = std::clamp(moment, -cap, cap);
+  slipping = moment != applied;
+  const double loaded = moment - k * part * turn;
+  moment = std::clamp(loaded, -cap, cap);
+  slipping = slipping || moment != loaded;
+  if (slipping || part < 1.0)
+    out.friction_loss = -0.5 * (applied + moment) * turn - (moment * moment - applied * applied) / (2.0 * k);
+  out.energy = moment * moment / (2.0 * k);
+  out.moment = moment;
+  return out;
+}
+
+PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
+                               const BodyMotion& a, const BodyMotion& b, double dt,
+                               bool new_contact, Vec3& tangential) {
+  PointForce out;
+  const Vec3& n = cp.normal;
+  // velocity of b relative to a at the contact point
+  const double un = (b.velocity_at(cp.point) - a.velocity_at(cp.point)).dot(n);
+  out.approach_speed = -un;
+  if (cp.overlap <= 0.0) {
+    // lifted off: no force, the spring relaxes
+    tangential.setZero();
+    return out;
+  }
+  const NormalForce fn = normal_point_force(law, cp.weight, cp.overlap, un, viscosity, dt, new_contact);
+  out.normal_force = fn.force;
+  out.damping_force = fn.damping;
+  // the point's share of the tangential stiffness: the spring is kept per unit of it
+  ContactLaw scaled = law;
+  scaled.stiffness_t = cp.weight * law.stiffness_t;
+  const double part = new_contact && un < 0.0 ? std::min(1.0, cp.overlap / (-un) / dt) : 1.0;
+  const TangentialForce ft = tangential_spring_force(
+      scaled, n, fn.force, b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point), dt, part, tangential);
+  out.friction_loss = ft.friction_loss;
+  out.slipping = ft.slipping;
+  out.sliding = ft.sliding;
+  out.elastic_energy = fn.elastic_energy + ft.energy;
+  out.force_on_b = fn.force * n + ft.force;
   return out;
 }
 

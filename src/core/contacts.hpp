@@ -24,17 +24,11 @@ inline constexpr std::uint32_t barrier_id = 0xFFFFFFFFu;
 struct ContactRecord {
   std::uint32_t id_a = 0;
   std::uint32_t id_b = 0;  // barrier_id for the barrier
-  std::uint8_t count = 0;  // contact points last step
-  std::uint8_t touching = 0;  // bit p: point p had a positive overlap last step
-  // N, stored tangential spring force on b per point, per unit of the point's weight
-  // (Eigen does not zero on construction: we do)
-  std::array<Vec3, max_contact_points> tangential = zero_points();
-
-  static std::array<Vec3, max_contact_points> zero_points() {
-    std::array<Vec3, max_contact_points> z;
-    for (auto& v : z) v.setZero();
-    return z;
-  }
+  // bit p: point p pressed at the last step (core/face_contact.hpp numbers them)
+  std::uint64_t touching = 0;
+  // N, the contact's tangential spring: its force on b (Eigen does not zero on construction: we do)
+  Vec3 tangential = Vec3::Zero();
+  double twist = 0.0;  // N m, its twisting spring: the moment on b about the contact normal
 };
 
 // sums over the contacts of one step
@@ -86,20 +80,25 @@ class ContactStage {
   const NeighbourList& neighbours() const { return neighbours_; }
 
  private:
+  // what one contact did this step, kept until the in-order sum
+  struct ContactResult {
+    // N, N m: on b, and the torques about each centre (a gets minus force_on_b and torque_on_a)
+    Vec3 force_on_b = Vec3::Zero(), torque_on_a = Vec3::Zero(), torque_on_b = Vec3::Zero();
+    // the dashpots' part of the same
+    Vec3 damping_on_b = Vec3::Zero(), damping_torque_a = Vec3::Zero(), damping_torque_b = Vec3::Zero();
+    double damping_step_loss = 0.0;  // W, the dashpots' loss at the step's velocities
+    double elastic_energy = 0.0, friction_loss = 0.0, abs_power = 0.0, max_overlap = 0.0;
+    bool pressed = false;          // some point pressed
+    bool cores_intersect = false;  // a face point passed the other floe's face
+  };
   struct Active {
     std::uint32_t a, b;  // slots; b unused for the barrier
     bool barrier;
     double shift_y;
     ContactGeometry geometry;
-    std::size_t first_result;  // its points' place in results_
-    Vec3 couple_on_a = Vec3::Zero();  // N m, the hand-over's couple (ContactGeometry::blend_rate)
+    ContactResult result;
   };
-  // what one contact point contributes, kept until the in-order sum
-  struct PointResult {
-    Vec3 force_on_b, torque_on_a, torque_on_b;  // N, N m (a gets minus its torque)
-    double elastic_energy, damping_force, step_approach, friction_loss, abs_power;
-  };
-  // the forces of active contact k into results_ and its record into next_history_[k]
+  // the forces of active contact k into its result and its record into next_history_[k]
   void evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
                         const std::vector<Vec3>& angular_velocity, double dt);
 
@@ -112,17 +111,6 @@ class ContactStage {
   std::vector<CandidatePair> candidates_;
   std::vector<ContactGeometry> candidate_geometry_;
   std::vector<Active> active_;
-  std::vector<PointResult> results_;
-  // contact points whose dashpots act: their force along the normal
-  struct DissipatingPoint {
-    std::uint32_t a, b;
-    bool barrier;
-    double shift_y;
-    Vec3 point, normal;
-    double damping_force;
-    double step_approach;  // m/s, approach speed at the point at the step's velocities
-  };
-  std::vector<DissipatingPoint> dissipating_;
   std::vector<ContactRecord> history_, next_history_;
   ContactStepStats stats_;
 };

@@ -13,6 +13,10 @@ constexpr double pi = std::numbers::pi;
 // by at most r1 * 1e-12
 constexpr double parallel_sin = 1e-12;
 
+// the lateral offset, over r1a + r1b, from which the face manifold hands over to the single
+// point (it has handed over at 1, where the projected faces stop overlapping: side by side)
+constexpr double lateral_share_from = 0.75;
+
 // a deterministic unit vector perpendicular to the unit vector n
 Vec3 any_perpendicular(const Vec3& n) {
   const Vec3 m = n.cwiseAbs();
@@ -248,206 +252,6 @@ bool disks_intersect(const CoreDisk& a, const CoreDisk& b, const Vec3& cross, Ve
   return true;
 }
 
-// ---- circular segments ----
-//
-// segment {x >= cos(alpha)} of the unit circle, half angle alpha in [0, pi]; moments about its
-// chord (u = x - cos(alpha) >= 0). The strip at x = cos(t) has height 2 sin(t) and width
-// sin(t) dt, so each moment is an integral over t in [0, alpha] of 2 sin^2(t) times 1,
-// (cos t - cos alpha), (cos t - cos alpha)^2, and of (2/3) sin^4(t) for y^2:
-//   area    = alpha - sin(2 alpha)/2
-//   int u   = sin(alpha) - sin^3(alpha)/3 - alpha cos(alpha)
-//   int u^2 = 3 alpha/4 + alpha cos(2 alpha)/2 - 7 sin(2 alpha)/12 - sin(4 alpha)/48
-//   int y^2 = alpha/4 - sin(2 alpha)/6 + sin(4 alpha)/48
-// For small alpha the terms cancel to O(alpha^3 .. alpha^7), so there their Taylor series
-// (sympy) take over; at the switch both are good to ~3e-11 relative.
-constexpr double series_below = 0.2;
-
-struct Segment {
-  double area, u1, u2, y2;
-};
-
-// from the half angle's sine and cosine (the half chord and the chord's offset over r)
-Segment unit_segment(double s, double c) {
-  const double alpha = std::atan2(s, c);
-  if (alpha < series_below) {
-    const double a2 = alpha * alpha, a3 = a2 * alpha, a5 = a3 * a2, a7 = a5 * a2;
-    const double area =
-        a3 * (2.0 / 3 + a2 * (-2.0 / 15 + a2 * (4.0 / 315 + a2 * (-2.0 / 2835 + a2 * 4.0 / 155925))));
-    const double u1 =
-        a5 * (2.0 / 15 + a2 * (-11.0 / 315 +
-                               a2 * (17.0 / 3780 + a2 * (-461.0 / 1247400 + a2 * 8303.0 / 389188800))));
-    const double u2 =
-        a7 * (4.0 / 105 +
-              a2 * (-4.0 / 315 + a2 * (4.0 / 1925 + a2 * (-64.0 / 289575 + a2 * 1208.0 / 70945875))));
-    const double y2 =
-        a5 * (2.0 / 15 +
-              a2 * (-4.0 / 63 + a2 * (2.0 / 135 + a2 * (-68.0 / 31185 + a2 * 124.0 / 552825))));
-    return {area, u1, u2, y2};
-  }
-  const double s2 = 2.0 * s * c, c2 = (c - s) * (c + s), s4 = 2.0 * s2 * c2;
-  return {alpha - 0.5 * s2, s - s * s * s / 3.0 - alpha * c,
-          0.75 * alpha + 0.5 * alpha * c2 - 7.0 / 12.0 * s2 - s4 / 48.0,
-          0.25 * alpha - s2 / 6.0 + s4 / 48.0};
-}
-
-// ---- 4-point manifold ----
-
-// points centroid +- sqrt(2) s1, +- sqrt(2) s2 with weights 1/4, where s1, s2 are the columns
-// of the symmetric square root of the covariance (second moments / area): the rule then has
-// the region's area, centroid and second moments, so it integrates a linear pressure (force
-// and moment) exactly. The symmetric root in a fixed frame, rather than principal axes, keeps
-// the points still when the region is (nearly) round and its principal axes are undefined.
-std::array<Vec3, 4> quadrature_offsets(const Vec3& f1, const Vec3& f2, double c11, double c12,
-                                       double c22) {
-  // sqrt of a 2x2 symmetric positive semi-definite C: (C + sqrt(det) I) / sqrt(tr + 2 sqrt(det))
-  const double sd = std::sqrt(std::max(0.0, c11 * c22 - c12 * c12));
-  const double t = std::sqrt(c11 + c22 + 2.0 * sd);
-  const double k = t > 0.0 ? std::numbers::sqrt2 / t : 0.0;
-  const Vec3 s1 = k * ((c11 + sd) * f1 + c12 * f2);
-  const Vec3 s2 = k * (c12 * f1 + (c22 + sd) * f2);
-  return {s1, -s1, s2, -s2};
-}
-
-// in-plane frame of a plane with unit normal n, fixed by a world direction w
-void plane_frame(const Vec3& n, const Vec3& w, Vec3& f1, Vec3& f2) {
-  f1 = perpendicular_unit(w, n);
-  f2 = n.cross(f1);
-}
-
-// Raw moments (area, first, second) of the part of a planar region where the linear field
-// f(u, v) = f0 + fu u + fv v is positive. The region is the overlap of circle a (centre 0,
-// radius ra) and circle b (centre (d, 0), radius rb), or the smaller circle when one holds
-// the other. Each piece of the region is swept by chords across u, parametrised by the angle
-// on the circle that bounds it (u = c + r cos t, half-width r sin t, du = r sin t dt), which
-// makes the integrand smooth at the tips; each chord, clipped by the line f = 0, has
-// closed-form moments in v. Gauss-Legendre with 8 nodes per piece.
-struct RegionMoments {
-  double area = 0, u = 0, v = 0, uu = 0, uv = 0, vv = 0;
-};
-
-RegionMoments positive_part_moments(double ra, double rb, double d, double f0, double fu, double fv) {
-  static constexpr double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                   -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                   0.7966664774136267,  0.9602898564975363};
-  static constexpr double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                   0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                   0.2223810344533745, 0.1012285362903763};
-  RegionMoments m;
-  // pressed everywhere (the field is positive on a whole circle holding the region): the
-  // closed forms of the overlap
-  const double grad = std::hypot(fu, fv);
-  if (f0 - ra * grad > 0.0 || f0 + fu * d - rb * grad > 0.0) {
-    const CircleOverlap o = circle_overlap(ra, rb, d);
-    m.area = o.area;
-    m.u = o.area * o.centroid_x;
-    m.uu = o.i_along + o.area * o.centroid_x * o.centroid_x;
-    m.vv = o.i_across;
-    return m;
-  }
-  // one piece: u = c + sign r cos t for t in [0, t_max]
-  auto piece = [&](double c, double sign, double r, double t_max) {
-    const double h = 0.5 * t_max;
-    for (int k = 0; k < 8; ++k) {
-      const double t = h * (gx[k] + 1.0);
-      const double u = c + sign * r * std::cos(t);
-      const double w = r * std::sin(t);
-      const double jac = gw[k] * h * r * std::sin(t);
-      double lo = -w, hi = w;
-      const double g = f0 + fu * u;
-      if (std::abs(fv) > 1e-300) {
-        const double cut = -g / fv;
-        if (fv > 0.0) lo = std::max(lo, cut);
-        else hi = std::min(hi, cut);
-      } else if (g <= 0.0) {
-        continue;
-      }
-      if (hi <= lo) continue;
-      const double len = hi - lo, sv = 0.5 * (hi * hi - lo * lo), svv = (hi * hi * hi - lo * lo * lo) / 3.0;
-      m.area += jac * len;
-      m.u += jac * u * len;
-      m.v += jac * sv;
-      m.uu += jac * u * u * len;
-      m.uv += jac * u * sv;
-      m.vv += jac * svv;
-    }
-  };
-  if (d + std::min(ra, rb) <= std::max(ra, rb)) {
-    // one circle inside the other: the smaller one, whole
-    if (ra <= rb) piece(0.0, 1.0, ra, pi);
-    else piece(d, 1.0, rb, pi);
-    return m;
-  }
-  if (d >= ra + rb) return m;
-  const double uc = (d * d + ra * ra - rb * rb) / (2.0 * d);  // the chord through the corners
-  piece(0.0, 1.0, ra, std::acos(std::clamp(uc / ra, -1.0, 1.0)));
-  piece(d, -1.0, rb, std::acos(std::clamp((d - uc) / rb, -1.0, 1.0)));
-  return m;
-}
-
-// Face-to-face manifold of two nearly parallel floes. The contact is a pressure proportional
-// to the overlap delta(p) over the part of the faces' overlap (projected on the mid plane,
-// normal m from a to b) where delta > 0. Four points with that part's area, centroid and
-// second moments carry it: they
-// integrate the linear delta exactly (force and moment), and as the floe tilts the part
-// shrinks toward the loaded edge, so the points follow the support out to the overlap's
-// boundary. Overlaps are measured along the mean axis m and the force acts along `normal`
-// (the mean axis too: the closest-point direction, which flips between the two faces, made
-// the energy balance worse where floes land tilted). False when nothing is pressed.
-bool face_manifold(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b, const Vec3& m,
-                   const Vec3& normal, double weight, ContactGeometry& g) {
-  const Vec3 mid = 0.5 * (a.centre + b.centre);
-  const Vec3 pa = a.centre - (a.centre - mid).dot(m) * m;
-  const Vec3 pb = b.centre - (b.centre - mid).dot(m) * m;
-  const Vec3 line = pb - pa;
-  const double d = line.norm();
-  if (d >= a.r1 + b.r1) return false;
-
-  // world y fixes the frame: degenerate only for floes standing with faces across the width
-  Vec3 f1, f2;
-  plane_frame(m, Vec3::UnitY(), f1, f2);
-  const Vec3 e = d > 1e-12 * (a.r1 + b.r1) ? Vec3(line / d) : f1;
-  const Vec3 e_across = m.cross(e);
-
-  // |m . axis| >= 1/sqrt(2) since m is the mean of the sign-aligned axes: no division by 0
-  const double ma = m.dot(a.axis), mb = m.dot(b.axis);
-  const double reach = r2a + r2b;
-  // overlap at p: the ray p + t m meets plane a at t_a and plane b at t_b
-  auto overlap_at = [&](const Vec3& p, double& t_a) {
-    t_a = (a.centre - p).dot(a.axis) / ma;
-    const double t_b = (b.centre - p).dot(b.axis) / mb;
-    return reach - (t_b - t_a);
-  };
-  double t;
-  const double f0 = overlap_at(pa, t);
-  const double fu = overlap_at(pa + e, t) - f0;
-  const double fv = overlap_at(pa + e_across, t) - f0;
-  const RegionMoments r = positive_part_moments(a.r1, b.r1, d, f0, fu, fv);
-  const double full = circle_overlap(a.r1, b.r1, d).area;
-  if (!(r.area > 1e-12 * full)) return false;
-  // the pressure k delta / full: a flat stack has stiffness k, and the elastic energy
-  // (k / full) int delta^2 / 2 over the pressed part is the potential of these forces while
-  // the overlap keeps its shape (delta vanishes where the pressed part grows or shrinks)
-  weight *= std::min(1.0, r.area / full);
-
-  const double cu = r.u / r.area, cv = r.v / r.area;
-  const double suu = r.uu / r.area - cu * cu, suv = r.uv / r.area - cu * cv, svv = r.vv / r.area - cv * cv;
-  const Vec3 centroid = pa + cu * e + cv * e_across;
-  // covariance written in (f1, f2)
-  const double e1 = e.dot(f1), e2 = e.dot(f2), x1 = e_across.dot(f1), x2 = e_across.dot(f2);
-  const double c11 = suu * e1 * e1 + 2 * suv * e1 * x1 + svv * x1 * x1;
-  const double c12 = suu * e1 * e2 + suv * (e1 * x2 + x1 * e2) + svv * x1 * x2;
-  const double c22 = suu * e2 * e2 + 2 * suv * e2 * x2 + svv * x2 * x2;
-  const auto offsets = quadrature_offsets(f1, f2, c11, c12, c22);
-
-  for (int i = 0; i < 4; ++i) {
-    const Vec3 p = centroid + offsets[i];
-    double t_a;
-    const double overlap = overlap_at(p, t_a);
-    g.points[g.count++] = {p + (t_a + r2a - 0.5 * overlap) * m, normal, overlap, 0.25 * weight};
-  }
-  return true;
-}
-
 // share of a contact carried by the single closest-point contact, from the angle (rad) by
 // which the pair is off face to face: 0 up to half the face angle, 1 from the face angle on,
 // smooth between, so nothing jumps when a tilting floe goes from face contact to rim contact
@@ -537,158 +341,115 @@ ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x) {
   return {extreme, Vec3(plane_x, extreme.y(), extreme.z()), plane_x - extreme.x()};
 }
 
-CircleOverlap circle_overlap(double r_a, double r_b, double d) {
-  CircleOverlap o;
-  if (!(r_a > 0.0 && r_b > 0.0) || d >= r_a + r_b) return o;
-  if (d <= std::abs(r_a - r_b)) {
-    // the smaller circle lies inside the larger one
-    const double r = std::min(r_a, r_b);
-    o.area = pi * r * r;
-    o.centroid_x = r_a <= r_b ? 0.0 : d;
-    o.i_along = o.i_across = 0.25 * pi * r * r * r * r;
-    return o;
-  }
-  // lens: the segment of a beyond the radical line x = x_r plus the segment of b before it,
-  // the half chord by Heron's formula and the half angles by atan2 (accurate for thin lenses).
-  // Each factor is a difference of inputs taken once, so d near 0, |r_a - r_b| or r_a + r_b
-  // loses nothing; the half angles' (sin, cos) are normalised so that they agree.
-  const double sum = r_a + r_b, diff = r_a - r_b;
-  const double x_r = 0.5 * (d + diff * sum / d);
-  const double chord2 = (sum - d) * (sum + d) * (d - diff) * (d + diff) / (4.0 * d * d);
-  const double half_chord = std::sqrt(std::max(0.0, chord2));
-  auto segment = [&](double offset) {
-    const double len = std::sqrt(half_chord * half_chord + offset * offset);
-    return unit_segment(half_chord / len, offset / len);
-  };
-  const Segment sa = segment(x_r), sb = segment(d - x_r);
-  const double a2 = r_a * r_a, b2 = r_b * r_b;
-  o.area = a2 * sa.area + b2 * sb.area;
-  if (!(o.area > 0.0)) return CircleOverlap{};
-  // moments in xi = x - x_r: segment a lies at xi >= 0, segment b (mirrored) at xi <= 0
-  const double xi1 = a2 * r_a * sa.u1 - b2 * r_b * sb.u1;
-  const double xi2 = a2 * a2 * sa.u2 + b2 * b2 * sb.u2;
-  const double xi_bar = xi1 / o.area;
-  o.centroid_x = x_r + xi_bar;
-  o.i_along = std::max(0.0, xi2 - o.area * xi_bar * xi_bar);
-  o.i_across = a2 * a2 * sa.y2 + b2 * b2 * sb.y2;
-  return o;
-}
-
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos) {
   ContactGeometry g;
-  const ClosestPoints cp = disk_disk_closest(a, b);
-  g.distance = cp.distance;
   const double reach = r2a + r2b;
-  if (cp.distance >= reach) return g;
-
-  const double cos_ab = a.axis.dot(b.axis);
-  const bool parallel = std::abs(cos_ab) >= parallel_cos;
-  // |a + b| >= sqrt(2) once b is turned to the side of a
-  Vec3 mean = (a.axis + std::copysign(1.0, cos_ab) * b.axis).normalized();
   const Vec3 delta = b.centre - a.centre;
-  const double scale = a.r1 + b.r1 + reach;
+  const double cos_ab = a.axis.dot(b.axis);
+  const double sign_ab = std::copysign(1.0, cos_ab);
+  const Vec3 b_axis = sign_ab * b.axis;  // b's axis turned to a's side
 
-  Vec3 n;
-  if (cp.distance > 1e-9 * scale) {
-    n = (cp.on_b - cp.on_a) / cp.distance;
-  } else {
-    // the cores touch or cut each other: no closest direction, fall back on the geometry
-    g.cores_intersect = true;
-    const double dn = delta.norm();
-    n = parallel ? mean : dn > 1e-9 * scale ? Vec3(delta / dn) : b.axis;
-    if (n.dot(delta) < 0.0) n = -n;
-  }
-  if (mean.dot(n) < 0.0) mean = -mean;
-
-  // face to face: parallel axes, and the closest direction along them (not side by side);
-  // between half the face angle and the face angle the manifold hands over to the single point
-  const double overlap = reach - cp.distance;
-  const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, 1.0};
-  // off by the larger of the two angles: between the axes, and between the mean axis and n
-  const double cos_off = std::min(std::min(1.0, std::abs(cos_ab)), std::clamp(mean.dot(n), -1.0, 1.0));
-  const double share = single_point_share_cos(cos_off, std::clamp(parallel_cos, -1.0, 1.0));
-  if (share < 1.0 && face_manifold(a, r2a, b, r2b, mean, mean, 1.0 - share, g)) {
-    if (share > 0.0) {
-      const int manifold = g.count;
-      g.points[g.count++] = {single.point, single.normal, single.overlap, share};
-      // the hand-over's couple, where the angle between the axes sets the share (theta =
-      // acos |a . b|: turning a by e changes it by -sign(a . b) e . (a x b) / sin(theta), b
-      // the other way). Where the angle between the mean axis and n sets it (floes sliding
-      // apart side by side) the share moves with the positions too; that part has no couple.
+  // the single point's share: from the angle between the axes, then the lateral offset
+  const double pcos = std::clamp(parallel_cos, -1.0, 2.0);
+  const double cos_theta = std::min(1.0, std::abs(cos_ab));
+  g.share_theta = a.r1 + b.r1 > 0.0 ? single_point_share_cos(cos_theta, pcos) : 1.0;
+  if (g.share_theta < 1.0) {
+    const double ha = delta.dot(a.axis), hb = delta.dot(b_axis);
+    const double rho2 = std::max(0.0, delta.squaredNorm() - 0.5 * (ha * ha + hb * hb));
+    const double rho = std::sqrt(rho2);
+    const double t = (rho / (a.r1 + b.r1) - lateral_share_from) / (1.0 - lateral_share_from);
+    if (t >= 1.0) {
+      g.share_lambda = 1.0;
+    } else if (t > 0.0) {
+      g.share_lambda = t * t * (3.0 - 2.0 * t);
+      // ds/drho^2 = ds/dt dt/drho drho/drho^2
+      g.rate_lambda = 6.0 * t * (1.0 - t) / ((1.0 - lateral_share_from) * (a.r1 + b.r1)) / (2.0 * rho);
+      g.rho2_by_centre_b = 2.0 * delta - ha * a.axis - hb * b_axis;
+      g.rho2_by_turn_a = -ha * a.axis.cross(delta);
+      g.rho2_by_turn_b = -hb * b_axis.cross(delta);
+    }
+    if (g.share_theta > 0.0) {
+      // theta = acos |a . b|: turning a by e changes it by -sign(a . b) e . (a x b) / sin(theta)
       const Vec3 axb = a.axis.cross(b.axis);
       const double sin_theta = axb.norm();
-      if (std::abs(cos_ab) <= mean.dot(n) && sin_theta > 0.0) {
-        const double rate = single_point_share_rate(std::acos(std::min(1.0, std::abs(cos_ab))),
-                                                    std::acos(std::clamp(parallel_cos, -1.0, 1.0)));
-        if (rate > 0.0) {
-          g.manifold_points = manifold;
-          g.manifold_share = 1.0 - share;
-          g.blend_rate = rate;
-          g.blend_axis = std::copysign(1.0, cos_ab) * axb / sin_theta;
-        }
+      const double rate = single_point_share_rate(std::acos(cos_theta), std::acos(std::min(1.0, pcos)));
+      if (rate > 0.0 && sin_theta > 0.0) {
+        g.rate_theta = rate;
+        g.theta_axis = sign_ab * axb / sin_theta;
       }
     }
-    return g;
   }
-  g.count = 1;
-  g.points[0] = single;
+  g.share = 1.0 - (1.0 - g.share_theta) * (1.0 - g.share_lambda);
+
+  bool face = false;
+  if (g.share < 1.0) {
+    // the faces: each core disk lies within r1 sin(theta) of the plane through its centre
+    // parallel to the other's face, so none of its points is in reach when that plane is
+    // farther than reach + r1 sin(theta) from the other's centre
+    const double ha = delta.dot(a.axis), hb = -delta.dot(b.axis);
+    g.side_a = std::copysign(1.0, ha);
+    g.side_b = std::copysign(1.0, hb);
+    const double sin_theta = a.axis.cross(b.axis).norm();
+    face = std::abs(hb) - a.r1 * sin_theta < reach || std::abs(ha) - b.r1 * sin_theta < reach;
+    const Vec3 mean = (a.axis + b_axis).normalized();
+    g.sign_ab = sign_ab;
+    g.side_m = mean.dot(delta) < 0.0 ? -1.0 : 1.0;
+    g.normal = g.side_m * mean;
+  }
+  if (g.share > 0.0) {
+    const ClosestPoints cp = disk_disk_closest(a, b);
+    g.distance = cp.distance;
+    const double scale = a.r1 + b.r1 + reach;
+    Vec3 n;
+    if (cp.distance > 1e-9 * scale) {
+      n = (cp.on_b - cp.on_a) / cp.distance;
+    } else {
+      // the cores touch or cut each other: no closest direction, fall back on the geometry
+      g.cores_intersect = true;
+      const double dn = delta.norm();
+      n = dn > 1e-9 * scale ? Vec3(delta / dn) : b.axis;
+    }
+    const double overlap = reach - cp.distance;
+    g.single = {cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, g.share};
+    if (overlap > 0.0) g.touching = true;
+    if (!face) g.normal = n;
+  }
+  if (face) g.touching = true;
   return g;
 }
 
 ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane_x,
                                      double parallel_cos) {
   ContactGeometry g;
-  const ClosestPoints cp = disk_plane_closest(a, plane_x);
-  g.distance = cp.distance;
-  if (cp.distance >= r2a) return g;
-  g.cores_intersect = cp.distance <= 0.0;
   const Vec3 ex = Vec3::UnitX();
-  const double overlap = r2a - cp.distance;
-  const ContactPoint single{cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, 1.0};
-
-  const double share = single_point_share_cos(std::min(1.0, std::abs(a.axis.x())), std::clamp(parallel_cos, -1.0, 1.0));
-  if (a.r1 > 0.0 && share < 1.0) {
-    // nearly flat against the wall: the pressed part of the face (where r2 reaches past the
-    // wall), world z fixing the face's frame, carried by four points as in face_manifold
-    Vec3 f1, f2;
-    plane_frame(a.axis, Vec3::UnitZ(), f1, f2);
-    const double f0 = r2a - (plane_x - a.centre.x());
-    const RegionMoments r = positive_part_moments(a.r1, a.r1, 0.0, f0, f1.x(), f2.x());
-    const double full = std::numbers::pi * a.r1 * a.r1;
-    if (r.area > 1e-12 * full) {
-      const double pressed = std::min(1.0, r.area / full);
-      const double cu = r.u / r.area, cv = r.v / r.area;
-      const auto offsets = quadrature_offsets(f1, f2, r.uu / r.area - cu * cu, r.uv / r.area - cu * cv,
-                                              r.vv / r.area - cv * cv);
-      const Vec3 centroid = a.centre + cu * f1 + cv * f2;
-      for (int i = 0; i < 4; ++i) {
-        const Vec3 q = centroid + offsets[i];
-        const double o = r2a - (plane_x - q.x());
-        g.points[g.count++] = {q + (r2a - 0.5 * o) * ex, ex, o, 0.25 * (1.0 - share) * pressed};
-      }
-      if (share > 0.0) {
-        ContactPoint s = single;
-        s.weight = share;
-        g.points[g.count++] = s;
-        // the hand-over's couple: theta = acos |a_x|; turning the floe by e changes a by
-        // e x a and theta by -sign(a_x) e . (a x e_x) / sin(theta)
-        const double c = std::min(1.0, std::abs(a.axis.x()));
-        const Vec3 axe = a.axis.cross(ex);
-        const double sin_theta = axe.norm();
-        const double rate = single_point_share_rate(std::acos(c), std::acos(std::clamp(parallel_cos, -1.0, 1.0)));
-        if (rate > 0.0 && sin_theta > 0.0) {
-          g.manifold_points = 4;
-          g.manifold_share = 1.0 - share;
-          g.blend_rate = rate;
-          g.blend_axis = std::copysign(1.0, a.axis.x()) * axe / sin_theta;
-        }
-      }
-      return g;
+  g.normal = ex;
+  const double pcos = std::clamp(parallel_cos, -1.0, 2.0);
+  const double c = std::min(1.0, std::abs(a.axis.x()));
+  g.share_theta = a.r1 > 0.0 ? single_point_share_cos(c, pcos) : 1.0;
+  g.share = g.share_theta;
+  if (g.share > 0.0 && g.share < 1.0) {
+    // theta = acos |a_x|; turning the floe by e changes a by e x a and theta by
+    // -sign(a_x) e . (a x e_x) / sin(theta)
+    const Vec3 axe = a.axis.cross(ex);
+    const double sin_theta = axe.norm();
+    const double rate = single_point_share_rate(std::acos(c), std::acos(std::min(1.0, pcos)));
+    if (rate > 0.0 && sin_theta > 0.0) {
+      g.rate_theta = rate;
+      g.theta_axis = std::copysign(1.0, a.axis.x()) * axe / sin_theta;
     }
   }
-  g.count = 1;
-  g.points[0] = single;
+  // the face: its points reach at most r1 sqrt(1 - a_x^2) past the centre in x
+  if (g.share < 1.0 && a.centre.x() + a.r1 * std::sqrt(std::max(0.0, 1.0 - c * c)) + r2a > plane_x)
+    g.touching = true;
+  if (g.share > 0.0) {
+    const ClosestPoints cp = disk_plane_closest(a, plane_x);
+    g.distance = cp.distance;
+    g.cores_intersect = cp.distance <= 0.0;
+    const double overlap = r2a - cp.distance;
+    g.single = {cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, g.share};
+    if (overlap > 0.0) g.touching = true;
+  }
   return g;
 }
 

@@ -1,10 +1,10 @@
-// Narrow phase: closest points between core disks, and the contact points a touching pair gets.
+// Narrow phase: closest points between core disks, and how a touching pair is to be treated.
 //
 // A floe is its core disk (centre c, unit axis a, radius r1) dilated by a sphere of radius r2.
 // Two floes touch when the distance s between their core disks is below r2a + r2b; the
 // overlap is delta = r2a + r2b - s. Nearly parallel faces (a floe resting on another) have no
-// unique closest pair; they get a small manifold of points spread over the overlap of the two
-// faces so that the stacked floe neither rocks nor creeps (see floe_floe_contact).
+// unique closest pair; they get a face manifold (core/face_contact.hpp) so that the stacked floe
+// neither rocks nor creeps, blended with the single point as they turn or slide apart.
 #pragma once
 
 #include <array>
@@ -33,16 +33,6 @@ ClosestPoints disk_disk_closest(const CoreDisk& a, const CoreDisk& b);
 // point of the filled disk d closest to p
 Vec3 point_disk_closest(const Vec3& p, const CoreDisk& d);
 
-// overlap of two circles in a plane, circle a centred at the origin and circle b at (d, 0):
-// area, centroid (on the x axis by symmetry) and central second moments of area
-struct CircleOverlap {
-  double area = 0.0;        // m^2 (0: the circles do not overlap)
-  double centroid_x = 0.0;  // m
-  double i_along = 0.0;     // m^4, integral of (x - centroid_x)^2 over the region
-  double i_across = 0.0;    // m^4, integral of y^2 over the region
-};
-CircleOverlap circle_overlap(double r_a, double r_b, double d);
-
 // point of the filled disk with the largest x, and its distance to the plane x = plane_x
 // (positive when the point is on the -x side of the plane)
 ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x);
@@ -52,41 +42,51 @@ struct ContactPoint {
   Vec3 point;      // m, world position where the force acts (middle of the overlap)
   Vec3 normal;     // unit, from a toward b (for the barrier: +x)
   double overlap;  // m, delta at this point (may be <= 0 for a manifold point that has lifted off)
-  double weight;   // share of the pair's stiffness carried by this point; weights sum to 1
+  double weight;   // share of the pair's stiffness carried by this point
 };
 
-// a face manifold of four points, plus the single point while the two hand over
-inline constexpr int max_contact_points = 5;
-
+// What the narrow phase decides about a pair. Its contact energy is the blend
+//   U = (1 - s) U_face + s U_single,
+// U_single = k/2 delta^2 of the single closest-point contact, U_face the face manifold's
+// (core/face_contact.hpp: springs at fixed points of both faces), and s the single point's
+// share: 1 unless the axes are within the face angle and the faces overlap when projected on
+// each other,
+//   s = 1 - (1 - s_theta)(1 - s_lambda),
+// s_theta rising smoothly from 0 to 1 as the angle theta between the axes goes from half the
+// face angle to the face angle, s_lambda as the floes' lateral offset rho (their centres'
+// distance across the axes) goes from 3/4 to 1 of r1a + r1b, where the projected faces stop
+// overlapping (two floes side by side touch rim to rim: the single point). Every part of U is a
+// function of the two poses, and the forces are its gradient, the share's included:
+// -(U_single - U_face) grad s, a couple from s_theta and a force and couples from s_lambda.
 struct ContactGeometry {
-  int count = 0;  // 0: not touching
-  std::array<ContactPoint, max_contact_points> points{};
+  bool touching = false;         // something may press: the forces stage evaluates the pair
   bool cores_intersect = false;  // the core disks themselves interpenetrate: a numerical failure
-  double distance = 0.0;         // distance between the core disks
-
-  // While a manifold hands over to the single point, the contact's energy is the blend
-  // (1 - s) U_manifold + s U_single with a share s(theta) that depends on the floe's turn
-  // alone; the couple -(U_single - U_manifold) ds/d(turn) does the work of changing s, which
-  // the points' forces do not. Set where the turn alone sets the share (blend_rate 0
-  // otherwise): the couple on floe a is (U_single - U_manifold) blend_rate blend_axis, and b
-  // gets minus it; the manifold is points[0 .. manifold_points) with their weights over
-  // manifold_share = 1 - s, and the single point is the last.
-  int manifold_points = 0;
-  double manifold_share = 0.0;
-  double blend_rate = 0.0;       // ds/dtheta, 1/rad
-  Vec3 blend_axis = Vec3::Zero();  // unit; turning a about it by e lowers theta by e
+  double share = 1.0;            // s, of the single point (1: no face manifold)
+  // the single closest-point contact, where share > 0 (weight 1; overlap <= 0: out of reach)
+  ContactPoint single{Vec3::Zero(), Vec3::UnitX(), 0.0, 1.0};
+  double distance = 0.0;  // between the core disks, where share > 0 (else 0)
+  Vec3 normal = Vec3::UnitX();  // from a toward b: the single point's, or the mean axis
+  // faces: b lies on the +axis side of a (side_a = +1) or the other (-1); a of b (side_b)
+  double side_a = 1.0, side_b = 1.0;
+  // sign of a . b, and the sign that turns a + sign_ab b toward b (the mean axis' orientation)
+  double sign_ab = 1.0, side_m = 1.0;
+  // the share's parts and their rates: ds_theta/dtheta (1/rad), and ds_lambda/d(rho^2) (1/m^2)
+  // with the gradients of rho^2: d/d(centre of b) (a gets minus it) and d/d(turn of a), d/d(turn
+  // of b); theta_axis: turning a about it by e lowers theta by e (b: raises)
+  double share_theta = 1.0, share_lambda = 0.0;
+  double rate_theta = 0.0, rate_lambda = 0.0;
+  Vec3 theta_axis = Vec3::Zero();
+  Vec3 rho2_by_centre_b = Vec3::Zero(), rho2_by_turn_a = Vec3::Zero(), rho2_by_turn_b = Vec3::Zero();
 };
 
 // Contact between floes a and b (b's centre already shifted across the periodic seam).
-// parallel_cos: |axis_a . axis_b| at or above which faces count as parallel and a manifold is
-// built over the overlap of the two faces (projected on the mid plane): 4 points of weight 1/4
-// with the overlap's area, centroid and second moments, normal along the mean axis, each
-// with the overlap between the two core planes along that normal. Otherwise one point.
+// parallel_cos: cos(face angle); at or above 2 (face angle 0) the pair is always one point.
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos);
 
-// Contact between floe a and the barrier plane x = plane_x (normal +x toward the wall);
-// a floe flat against the wall gets a manifold over its face.
+// Contact between floe a and the barrier plane x = plane_x (normal +x toward the wall): the
+// same blend, with s = s_theta of the angle between the floe's axis and the wall's normal
+// (the wall has no edge to slide off).
 ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane_x,
                                      double parallel_cos);
 

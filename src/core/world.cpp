@@ -100,9 +100,11 @@ TimeStepInfo time_step_for(const Scene& scene, const FloeShape& shape, const Mas
   return info;
 }
 
-double face_parallel_cos_for(double face_angle_degrees) {
+double face_parallel_cos_for(double face_angle_degrees, const FloeShape& shape) {
   // 0: no face angle, every contact a single point (a cosine no |cos| reaches)
-  return face_angle_degrees > 0.0 ? std::cos(face_angle_degrees * std::numbers::pi / 180.0) : 2.0;
+  if (!(face_angle_degrees > 0.0) || !(shape.r1 > 0.0)) return 2.0;
+  const double limit = std::asin(std::min(1.0, shape.r2 / shape.r1));
+  return std::cos(std::min(face_angle_degrees * std::numbers::pi / 180.0, limit));
 }
 
 World::World(const Scene& scene)
@@ -127,7 +129,7 @@ World::World(const Scene& scene)
     std::optional<double> barrier;
     if (scene.barrier) barrier = scene.barrier->position;
     contacts_ = std::make_unique<ContactStage>(contact_law_for(*scene.contact), shape_, mass_,
-                                               scene.domain.width, barrier, face_parallel_cos_for(scene.contact->face_angle));
+                                               scene.domain.width, barrier, face_parallel_cos_for(scene.contact->face_angle, shape_));
   }
   // the water's effects feel gravity's g (or the standard one when the scene has none)
   const double g = scene.gravity ? scene.gravity->g : 9.81;

@@ -47,7 +47,9 @@ MassModel mass_model_for(const Scene& scene, const FloeShape& shape);
 inline constexpr double auto_dt_fraction = 1.0 / 50.0;
 // |cos| of the angle between floe axes above which faces count as parallel, for
 // contact.face_angle in degrees (0: never, 2.0 is returned)
-double face_parallel_cos_for(double face_angle_degrees);
+// and the shape: at most the angle at which a face tilted across its diameter 2 r1 spans the
+// thickness 2 r2 (sin = r2 / r1), beyond which a landing floe meets the other on its rim
+double face_parallel_cos_for(double face_angle_degrees, const FloeShape& shape);
 
 class World {
  public:

@@ -152,22 +152,22 @@ void put_history(Writer& w, const std::vector<ContactRecord>& h) {
   for (const ContactRecord& c : h) {
     w.u32(c.id_a);
     w.u32(c.id_b);
-    w.u8(c.count);
-    w.u8(c.touching);
-    for (const Vec3& t : c.tangential) w.vec(t);
+    w.u64(c.touching);
+    w.vec(c.tangential);
+    w.f64(c.twist);
   }
 }
 
 std::vector<ContactRecord> get_history(Reader& r) {
-  constexpr std::size_t record_bytes = 4 + 4 + 1 + 1 + 24 * max_contact_points;
+  constexpr std::size_t record_bytes = 4 + 4 + 8 + 24 + 8;
   const std::size_t n = r.count(record_bytes);
   std::vector<ContactRecord> h(n);
   for (ContactRecord& c : h) {
     c.id_a = r.u32();
     c.id_b = r.u32();
-    c.count = r.u8();
-    c.touching = r.u8();
-    for (Vec3& t : c.tangential) t = r.vec();
+    c.touching = r.u64();
+    c.tangential = r.vec();
+    c.twist = r.f64();
   }
   return h;
 }

@@ -16,7 +16,9 @@
 
 namespace pancake {
 
-inline constexpr std::uint32_t checkpoint_version = 3;  // 3: the ledger keeps the dashpot loss of the next half kick
+// 3: the ledger keeps the dashpot loss of the next half kick; 4: one tangential spring and
+// 64 point bits per contact (the face manifold of fixed points)
+inline constexpr std::uint32_t checkpoint_version = 4;
 
 struct CheckpointState {
   // the scene it belongs to: a resumed run refuses another scene

@@ -122,12 +122,12 @@ void run_narrow(benchmark::State& state, const CoreDisk& a, const CoreDisk& b, d
   std::int64_t touching = 0;
   for (auto _ : state) {
     bb.centre.x() = b.centre.x() + wobble[k++ & 3];
-    const ContactGeometry g = floe_floe_contact(a, r2, bb, r2, face_parallel_cos_for(ContactConfig{}.face_angle));
-    touching += g.count;
+    const ContactGeometry g = floe_floe_contact(a, r2, bb, r2, face_parallel_cos_for(ContactConfig{}.face_angle, paper_floe()));
+    touching += g.touching ? 1 : 0;
     benchmark::DoNotOptimize(g);
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel("points=" + std::to_string(touching / std::max<std::int64_t>(1, state.iterations())));
+  state.SetLabel(touching > 0 ? "touching" : "apart");
 }
 
 void BM_Narrow_RimRim(benchmark::State& state) {
@@ -152,7 +152,8 @@ BENCHMARK(BM_Narrow_TiltedRimOnFace);
 void BM_Narrow_FaceOnFace(benchmark::State& state) {
   const FloeShape s = paper_floe();
   const CoreDisk a{{0, 0, 0}, {0, 0, 1}, s.r1};
-  // b lying on a, 2 degrees from parallel, shifted by 0.3 m: the four-point manifold
+  // b lying on a, 2 degrees from parallel, shifted by 0.3 m: the face manifold (whose points
+  // are evaluated with the forces: BM_WorldStep_ShortH35)
   const CoreDisk b{{0.3, 0.1, 2.0 * s.r2 - 0.005}, tilted_axis(2.0), s.r1};
   run_narrow(state, a, b, s.r2);
 }
@@ -180,12 +181,12 @@ void BM_Narrow_Barrier(benchmark::State& state) {
   CoreDisk aa = a;
   for (auto _ : state) {
     aa.centre.x() = a.centre.x() + wobble[k++ & 3];
-    const ContactGeometry g = floe_barrier_contact(aa, s.r2, plane, face_parallel_cos_for(ContactConfig{}.face_angle));
-    touching += g.count;
+    const ContactGeometry g = floe_barrier_contact(aa, s.r2, plane, face_parallel_cos_for(ContactConfig{}.face_angle, paper_floe()));
+    touching += g.touching ? 1 : 0;
     benchmark::DoNotOptimize(g);
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel("points=" + std::to_string(touching / std::max<std::int64_t>(1, state.iterations())));
+  state.SetLabel(touching > 0 ? "touching" : "apart");
 }
 BENCHMARK(BM_Narrow_Barrier);
 

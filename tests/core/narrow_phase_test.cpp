@@ -1,5 +1,7 @@
 #include "core/narrow_phase.hpp"
 
+#include "core/face_contact.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -164,10 +166,11 @@ TEST(NarrowPhaseDiskDisk, PerpendicularCrossingIntersects) {
   EXPECT_EQ(c.distance, 0.0);
   const ContactGeometry g = floe_floe_contact(a, 0.08, b, 0.08, parallel_cos);
   EXPECT_TRUE(g.cores_intersect);
-  ASSERT_EQ(g.count, 1);
-  EXPECT_TRUE(g.points[0].normal.allFinite());
-  EXPECT_NEAR(g.points[0].normal.norm(), 1.0, 1e-12);
-  EXPECT_NEAR(g.points[0].overlap, 0.16, 1e-12);
+  ASSERT_TRUE(g.touching);
+  EXPECT_EQ(g.share, 1.0);
+  EXPECT_TRUE(g.single.normal.allFinite());
+  EXPECT_NEAR(g.single.normal.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(g.single.overlap, 0.16, 1e-12);
 }
 
 TEST(NarrowPhaseDiskDisk, PerpendicularBeside) {
@@ -258,15 +261,17 @@ TEST(NarrowPhaseDiskDisk, DegenerateInputsGiveNoNan) {
     expect_valid(r, b, a);
     EXPECT_NEAR(c.distance, r.distance, 1e-12);
     const ContactGeometry g = floe_floe_contact(a, 0.08, b, 0.08, parallel_cos);
-    ASSERT_GE(g.count, 1);
-    double weights = 0.0;
-    for (int i = 0; i < g.count; ++i) {
-      EXPECT_TRUE(g.points[i].point.allFinite());
-      EXPECT_NEAR(g.points[i].normal.norm(), 1.0, 1e-12);
-      EXPECT_TRUE(std::isfinite(g.points[i].overlap));
-      weights += g.points[i].weight;
+    EXPECT_TRUE(g.touching);
+    EXPECT_GE(g.share, 0.0);
+    EXPECT_LE(g.share, 1.0);
+    EXPECT_NEAR(g.normal.norm(), 1.0, 1e-12);
+    if (g.share > 0.0) {
+      EXPECT_TRUE(g.single.point.allFinite());
+      EXPECT_NEAR(g.single.normal.norm(), 1.0, 1e-12);
+      EXPECT_TRUE(std::isfinite(g.single.overlap));
     }
-    EXPECT_NEAR(weights, 1.0, 1e-15);
+    for (const Vec3& v : {g.theta_axis, g.rho2_by_centre_b, g.rho2_by_turn_a, g.rho2_by_turn_b})
+      EXPECT_TRUE(v.allFinite());
   }
 }
 
@@ -364,87 +369,18 @@ TEST(NarrowPhaseDiskPlane, ExtremePoint) {
   EXPECT_NEAR(disk_plane_closest(flat, 9.2).distance, -0.2, 1e-12);
 }
 
-// ---- circle_overlap against numerical integration ----
-
-// columns of width dx across the lens, each exact in y
-CircleOverlap integrate_lens(double ra, double rb, double d) {
-  const double lo = std::max(-ra, d - rb), hi = std::min(ra, d + rb);
-  const int n = 200000;
-  const double dx = (hi - lo) / n;
-  double area = 0.0, mx = 0.0, mxx = 0.0, myy = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double x = lo + (i + 0.5) * dx;
-    const double ya = std::sqrt(std::max(0.0, ra * ra - x * x));
-    const double yb = std::sqrt(std::max(0.0, rb * rb - (x - d) * (x - d)));
-    const double y = std::min(ya, yb);
-    area += 2.0 * y * dx;
-    mx += 2.0 * y * x * dx;
-    mxx += 2.0 * y * x * x * dx;
-    myy += 2.0 / 3.0 * y * y * y * dx;
-  }
-  const double cx = mx / area;
-  return {area, cx, mxx - area * cx * cx, myy};
-}
-
-TEST(NarrowPhaseCircleOverlap, MatchesNumericalIntegration) {
-  for (const auto& [ra, rb] : {std::pair{0.4, 0.3}, std::pair{0.3, 0.4}, std::pair{0.4, 0.4}}) {
-    const double lo = std::abs(ra - rb), hi = ra + rb;
-    for (int k = 0; k <= 20; ++k) {
-      // denser near both ends, where the closed forms hand over to their series
-      const double s = 0.5 - 0.5 * std::cos(pi * k / 20.0);
-      const double d = lo + (hi - lo) * std::clamp(s, 1e-4, 1.0 - 1e-4);
-      if (d <= 0.0) continue;
-      const CircleOverlap o = circle_overlap(ra, rb, d);
-      const CircleOverlap n = integrate_lens(ra, rb, d);
-      const double size = std::sqrt(n.area);
-      EXPECT_NEAR(o.area, n.area, 1e-7 * n.area) << ra << " " << rb << " " << d;
-      EXPECT_NEAR(o.centroid_x, n.centroid_x, 1e-7 * size) << d;
-      EXPECT_NEAR(o.i_along, n.i_along, 1e-6 * n.i_along + 1e-18) << d;
-      EXPECT_NEAR(o.i_across, n.i_across, 1e-6 * n.i_across) << d;
-    }
-  }
-}
-
-TEST(NarrowPhaseCircleOverlap, LimitCases) {
-  EXPECT_EQ(circle_overlap(0.4, 0.3, 0.7).area, 0.0);
-  EXPECT_EQ(circle_overlap(0.4, 0.0, 0.1).area, 0.0);
-  // the smaller circle inside: its own area and moments
-  const CircleOverlap inside = circle_overlap(0.4, 0.2, 0.1);
-  EXPECT_NEAR(inside.area, pi * 0.04, 1e-15);
-  EXPECT_NEAR(inside.centroid_x, 0.1, 1e-15);
-  EXPECT_NEAR(inside.i_along, pi * 0.0016 / 4, 1e-15);
-  // the lens formula meets it continuously
-  const CircleOverlap edge = circle_overlap(0.4, 0.2, 0.2 + 1e-12);
-  EXPECT_NEAR(edge.area, inside.area, 1e-10);
-  EXPECT_NEAR(edge.centroid_x, 0.2, 1e-10);
-  EXPECT_NEAR(edge.i_across, inside.i_across, 1e-10);
-  // equal circles one on the other: the full disk
-  const CircleOverlap same = circle_overlap(0.4, 0.4, 0.0);
-  EXPECT_NEAR(same.area, pi * 0.16, 1e-15);
-  const CircleOverlap nearly = circle_overlap(0.4, 0.4, 1e-14);
-  EXPECT_NEAR(nearly.area, same.area, 1e-12);
-  EXPECT_NEAR(nearly.i_along, same.i_along, 1e-12);
-  // a sliver: finite and tiny
-  const CircleOverlap sliver = circle_overlap(0.4, 0.3, 0.7 - 1e-13);
-  EXPECT_GT(sliver.area, 0.0);
-  EXPECT_LT(sliver.area, 1e-15);
-  EXPECT_TRUE(std::isfinite(sliver.centroid_x) && std::isfinite(sliver.i_along));
-}
-
 // ---- floe_floe_contact ----
-
-double weight_sum(const ContactGeometry& g) {
-  double w = 0.0;
-  for (int i = 0; i < g.count; ++i) w += g.points[i].weight;
-  return w;
-}
 
 TEST(NarrowPhaseFloeFloe, ApartHasNoContact) {
   const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4);
   const CoreDisk b = disk({0, 0, 0.2}, {0, 0, 1}, 0.4);
-  const ContactGeometry g = floe_floe_contact(a, 0.08, b, 0.08, parallel_cos);
-  EXPECT_EQ(g.count, 0);
-  EXPECT_NEAR(g.distance, 0.2, 1e-15);
+  EXPECT_FALSE(floe_floe_contact(a, 0.08, b, 0.08, parallel_cos).touching);
+  // tilted by 6 degrees: the tilt brings a's rim 0.4 sin(6 deg) = 0.042 closer, not enough
+  const CoreDisk c = disk({0, 0, 0.21}, tilted_z(6.0 * pi / 180, {0, 1, 0}), 0.4);
+  const ContactGeometry g = floe_floe_contact(a, 0.08, c, 0.08, parallel_cos);
+  EXPECT_FALSE(g.touching);
+  EXPECT_GT(g.share, 0.0);
+  EXPECT_GE(g.distance, 0.16);
 }
 
 TEST(NarrowPhaseFloeFloe, CoplanarEdgeToEdgeIsOnePoint) {
@@ -452,120 +388,81 @@ TEST(NarrowPhaseFloeFloe, CoplanarEdgeToEdgeIsOnePoint) {
   const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4167);
   const CoreDisk b = disk({0.9, 0, 0}, {0, 0, 1}, 0.4167);
   const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 1);
+  ASSERT_TRUE(g.touching);
+  // side by side: the lateral offset is past the faces' reach
+  EXPECT_EQ(g.share, 1.0);
+  EXPECT_EQ(g.share_lambda, 1.0);
   EXPECT_FALSE(g.cores_intersect);
   const double s = 0.9 - 2 * 0.4167;
   EXPECT_NEAR(g.distance, s, 1e-12);
-  EXPECT_NEAR(g.points[0].overlap, 2 * r2 - s, 1e-12);
-  EXPECT_EQ(g.points[0].weight, 1.0);
-  expect_vec_near(g.points[0].normal, {1, 0, 0}, 1e-12);
-  expect_vec_near(g.points[0].point, {0.45, 0, 0}, 1e-9);
+  EXPECT_NEAR(g.single.overlap, 2 * r2 - s, 1e-12);
+  EXPECT_EQ(g.single.weight, 1.0);
+  expect_vec_near(g.single.normal, {1, 0, 0}, 1e-12);
+  expect_vec_near(g.single.point, {0.45, 0, 0}, 1e-9);
+  expect_vec_near(g.normal, {1, 0, 0}, 1e-12);
 }
 
-TEST(NarrowPhaseFloeFloe, FlatStackedManifold) {
+TEST(NarrowPhaseFloeFloe, FlatStackIsTheFaceManifold) {
   const double r2 = 0.0835, gap = 0.16;
   const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4167);
-  const CoreDisk b = disk({0.1, 0.05, gap}, {0, 0, 1}, 0.4167);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  EXPECT_NEAR(weight_sum(g), 1.0, 1e-15);
-  for (int i = 0; i < 4; ++i) {
-    // equal to the single-point overlap: total stiffness sum(weight k) = k
-    EXPECT_NEAR(g.points[i].overlap, 2 * r2 - gap, 1e-12);
-    expect_vec_near(g.points[i].normal, {0, 0, 1}, 1e-12);
-    EXPECT_NEAR(g.points[i].point.z(), 0.5 * gap, 1e-12);
-  }
-  // the faces overlap in a lens centred between the centres
-  Vec3 centroid = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) centroid += g.points[i].weight * g.points[i].point;
-  expect_vec_near(centroid, {0.05, 0.025, 0.5 * gap}, 1e-12);
-  // antiparallel axes: the same contact
-  const CoreDisk flipped = disk(b.centre, {0, 0, -1}, b.r1);
-  const ContactGeometry f = floe_floe_contact(a, r2, flipped, r2, parallel_cos);
-  ASSERT_EQ(f.count, 4);
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(f.points[i].overlap, 2 * r2 - gap, 1e-12);
-    expect_vec_near(f.points[i].normal, {0, 0, 1}, 1e-12);
+  for (const Vec3& b_axis : {Vec3(0, 0, 1), Vec3(0, 0, -1)}) {
+    const CoreDisk b = disk({0.1, 0.05, gap}, b_axis, 0.4167);
+    const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
+    ASSERT_TRUE(g.touching);
+    EXPECT_EQ(g.share, 0.0);
+    expect_vec_near(g.normal, {0, 0, 1}, 1e-15);
+    // b is on a's +z side; a on b's -axis side (its +axis side when b is flipped)
+    EXPECT_EQ(g.side_a, 1.0);
+    EXPECT_EQ(g.side_b, -b_axis.z());
   }
 }
 
-TEST(NarrowPhaseFloeFloe, PartialOverlapQuadratureHasLensMoments) {
-  const double r2 = 0.08, ra = 0.4, rb = 0.3;
-  const Vec3 offset(0.45, 0.25, 0.0);
-  const CoreDisk a = disk({1, 2, 0}, {0, 0, 1}, ra);
-  const CoreDisk b = disk(a.centre + offset + Vec3(0, 0, 0.15), {0, 0, 1}, rb);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  // lens moments by integration, in the frame (e along the centre line, e_perp across)
-  const double d = offset.norm();
-  const CircleOverlap lens = integrate_lens(ra, rb, d);
-  const Vec3 e = offset / d, e_perp = Vec3::UnitZ().cross(e);
-  Vec3 centroid = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) centroid += g.points[i].weight * g.points[i].point;
-  expect_vec_near(centroid, a.centre + lens.centroid_x * e + Vec3(0, 0, 0.075), 1e-8);
-  double c_along = 0, c_across = 0, c_cross = 0;
-  for (int i = 0; i < 4; ++i) {
-    const Vec3 x = g.points[i].point - centroid;
-    c_along += g.points[i].weight * x.dot(e) * x.dot(e);
-    c_across += g.points[i].weight * x.dot(e_perp) * x.dot(e_perp);
-    c_cross += g.points[i].weight * x.dot(e) * x.dot(e_perp);
-    EXPECT_NEAR(x.z(), 0.0, 1e-12);
-  }
-  EXPECT_NEAR(c_along, lens.i_along / lens.area, 1e-7 * c_along);
-  EXPECT_NEAR(c_across, lens.i_across / lens.area, 1e-7 * c_across);
-  EXPECT_NEAR(c_cross, 0.0, 1e-12);
-  // the points stay inside the lens
-  for (int i = 0; i < 4; ++i) {
-    const Vec3 p = g.points[i].point;
-    EXPECT_LT((p - a.centre).head<2>().norm(), ra);
-    EXPECT_LT((p - b.centre).head<2>().norm(), rb);
+TEST(NarrowPhaseFloeFloe, LateralOffsetHandsOverToTheSinglePoint) {
+  // s_lambda goes smoothly from 0 at 3/4 of r1a + r1b to 1 at r1a + r1b, and rate_lambda is
+  // its derivative by rho^2 (checked by central differences)
+  const double r2 = 0.0835, r1 = 0.4167, z = 0.15;
+  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, r1);
+  auto at = [&](double rho) {
+    return floe_floe_contact(a, r2, disk({rho * 0.6, rho * 0.8, z}, {0, 0, 1}, r1), r2, parallel_cos);
+  };
+  EXPECT_EQ(at(0.74 * 2 * r1).share, 0.0);
+  EXPECT_NEAR(at(0.875 * 2 * r1).share, 0.5, 1e-12);
+  EXPECT_EQ(at(1.01 * 2 * r1).share, 1.0);
+  for (const double f : {0.8, 0.875, 0.95}) {
+    const double rho = f * 2 * r1, h = 1e-6;
+    const ContactGeometry g = at(rho);
+    ASSERT_TRUE(g.touching);
+    EXPECT_GT(g.share, 0.0);
+    EXPECT_LT(g.share, 1.0);
+    EXPECT_LE(g.single.overlap, 2 * r2 - z + 1e-12);
+    const double numeric = (at(rho + h).share - at(rho - h).share) / (2 * h) / (2 * rho);
+    EXPECT_NEAR(g.rate_lambda, numeric, 1e-6 * numeric);
+    // parallel floes: rho^2 grows with b's offset across the axis only
+    expect_vec_near(g.rho2_by_centre_b, 2.0 * Vec3(rho * 0.6, rho * 0.8, 0), 1e-12);
   }
 }
 
-TEST(NarrowPhaseFloeFloe, SmallFloeOnLargeGetsItsFace) {
-  const double r2 = 0.08;
-  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.5);
-  const CoreDisk b = disk({0.1, -0.1, 0.15}, {0, 0, 1}, 0.2);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  Vec3 centroid = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) centroid += g.points[i].weight * g.points[i].point;
-  expect_vec_near(centroid, {0.1, -0.1, 0.075}, 1e-12);
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR((g.points[i].point - centroid).norm(), 0.2 / std::numbers::sqrt2, 1e-12);
-}
-
-TEST(NarrowPhaseFloeFloe, TiltedStackedOverlapIsLinear) {
-  const double r2 = 0.0835, tilt = 0.03;
-  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4167);
-  const CoreDisk b = disk({0.05, 0.02, 0.15}, tilted_z(tilt, {1, 0.3, 0}), 0.4167);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  const Vec3 m = (a.axis + b.axis).normalized();
-  double spread = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const ContactPoint& p = g.points[i];
-    expect_vec_near(p.normal, m, 1e-12);
-    // the point lies midway on the ray along m between the two planes, gap apart
-    const double gap = 2 * r2 - p.overlap;
-    const Vec3 on_a = p.point - (r2 - 0.5 * p.overlap) * m;
-    EXPECT_NEAR((on_a - a.centre).dot(a.axis), 0.0, 1e-12);
-    EXPECT_NEAR((on_a + gap * m - b.centre).dot(b.axis), 0.0, 1e-12);
-    spread = std::max(spread, std::abs(p.overlap - g.points[0].overlap));
+TEST(NarrowPhaseFloeFloe, TurnHandsOverToTheSinglePoint) {
+  // 0.99 = cos(8.1 deg): face manifold alone below 4.05 deg, the single point alone above 8.1
+  const double r2 = 0.0835, r1 = 0.4167;
+  const double face = std::acos(parallel_cos);
+  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, r1);
+  auto at = [&](double theta) {
+    return floe_floe_contact(a, r2, disk({0.05, 0.02, 0.15}, tilted_z(theta, {0.3, 1, 0}), r1), r2, parallel_cos);
+  };
+  EXPECT_EQ(at(0.49 * face).share, 0.0);
+  EXPECT_EQ(at(1.01 * face).share, 1.0);
+  for (const double f : {0.6, 0.75, 0.9}) {
+    const double theta = f * face, h = 1e-7;
+    const ContactGeometry g = at(theta);
+    ASSERT_TRUE(g.touching);
+    EXPECT_GT(g.share_theta, 0.0);
+    EXPECT_LT(g.share_theta, 1.0);
+    const double numeric = (at(theta + h).share_theta - at(theta - h).share_theta) / (2 * h);
+    EXPECT_NEAR(g.rate_theta, numeric, 1e-6 * numeric);
+    // b is a turned by theta about the tilt's axis: turning a the same way lowers theta
+    expect_vec_near(g.theta_axis, Vec3(0.3, 1, 0).normalized(), 1e-12);
   }
-  // the tilt is felt: the overlaps differ, linearly (opposite pairs share a mean)
-  EXPECT_GT(spread, 1e-3);
-  EXPECT_NEAR(g.points[0].overlap + g.points[1].overlap,
-              g.points[2].overlap + g.points[3].overlap, 1e-12);
-}
-
-TEST(NarrowPhaseFloeFloe, VanishingTiltMeetsSinglePoint) {
-  const double r2 = 0.0835;
-  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4167);
-  const CoreDisk b = disk({0.05, 0.02, 0.15}, tilted_z(1e-9, {1, 0, 0}), 0.4167);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(g.points[i].overlap, 2 * r2 - g.distance, 1e-9);
 }
 
 TEST(NarrowPhaseFloeFloe, StackedWithoutFaceOverlapIsOnePoint) {
@@ -573,52 +470,58 @@ TEST(NarrowPhaseFloeFloe, StackedWithoutFaceOverlapIsOnePoint) {
   const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4);
   const CoreDisk b = disk({0.85, 0, 0.1}, {0, 0, 1}, 0.4);
   const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  ASSERT_EQ(g.count, 1);
+  ASSERT_TRUE(g.touching);
+  EXPECT_EQ(g.share, 1.0);
   EXPECT_NEAR(g.distance, std::hypot(0.05, 0.1), 1e-12);
-  expect_vec_near(g.points[0].normal, Vec3(0.05, 0, 0.1).normalized(), 1e-9);
-}
-
-TEST(NarrowPhaseFloeFloe, InterpenetratingStackIsFlagged) {
-  const double r2 = 0.0835;
-  const CoreDisk a = disk({0, 0, 0}, {0, 0, 1}, 0.4);
-  const CoreDisk b = disk({0.2, 0, 0}, {0, 0, 1}, 0.4);
-  const ContactGeometry g = floe_floe_contact(a, r2, b, r2, parallel_cos);
-  EXPECT_TRUE(g.cores_intersect);
-  ASSERT_EQ(g.count, 4);
-  for (int i = 0; i < 4; ++i) {
-    expect_vec_near(g.points[i].normal, {0, 0, 1}, 1e-15);
-    EXPECT_NEAR(g.points[i].overlap, 2 * r2, 1e-15);
-  }
+  expect_vec_near(g.single.normal, Vec3(0.05, 0, 0.1).normalized(), 1e-9);
 }
 
 TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
+  // every pair the narrow phase passes over is out of reach: its single point, and every face
+  // point of either floe (brute force)
+  const FaceQuadrature& q = face_quadrature();
   std::mt19937_64 rng(99);
-  int manifolds = 0, singles = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  int faces = 0, singles = 0, apart = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
     const CoreDisk a = random_disk(rng, 0, nullptr);
     const CoreDisk b = random_disk(rng, trial % 4, &a);
-    const double r2a = 0.05, r2b = 0.1;
+    const double r2a = 0.05, r2b = 0.1, reach = r2a + r2b;
     const ContactGeometry g = floe_floe_contact(a, r2a, b, r2b, parallel_cos);
-    if (g.count == 0) {
-      EXPECT_GE(g.distance, r2a + r2b);
+    ASSERT_GE(g.share, 0.0);
+    ASSERT_LE(g.share, 1.0);
+    ASSERT_TRUE(g.normal.allFinite());
+    EXPECT_NEAR(g.normal.norm(), 1.0, 1e-12);
+    EXPECT_GE(g.normal.dot(b.centre - a.centre), -1e-12) << trial;
+    if (g.share > 0.0) {
+      ASSERT_TRUE(g.single.point.allFinite() && std::isfinite(g.single.overlap)) << trial;
+      EXPECT_NEAR(g.single.overlap, reach - g.distance, 1e-15);
+      EXPECT_GE(g.single.normal.dot(b.centre - a.centre), -1e-12) << trial;
+    }
+    if (g.touching) {
+      (g.share < 1.0 ? faces : singles)++;
       continue;
     }
-    (g.count >= 4 ? manifolds : singles)++;
-    // a single point carries the whole contact; a manifold the pressed share of the overlap
-    if (g.count == 1) EXPECT_NEAR(weight_sum(g), 1.0, 1e-15);
-    else EXPECT_LE(weight_sum(g), 1.0 + 1e-12);
-    for (int i = 0; i < g.count; ++i) {
-      const ContactPoint& p = g.points[i];
-      ASSERT_TRUE(p.point.allFinite() && std::isfinite(p.overlap)) << trial;
-      EXPECT_NEAR(p.normal.norm(), 1.0, 1e-12);
-      EXPECT_GE(p.normal.dot(b.centre - a.centre), -1e-12) << trial;
+    ++apart;
+    if (g.share > 0.0) {
+      EXPECT_GE(g.distance, reach);
     }
-    if (g.count == 1) {
-      EXPECT_NEAR(g.points[0].overlap, r2a + r2b - g.distance, 1e-15);
+    if (g.share < 1.0) {
+      auto frame = [](const CoreDisk& d, Vec3& e1, Vec3& e2) {
+        e1 = d.axis.unitOrthogonal();
+        e2 = d.axis.cross(e1);
+      };
+      Vec3 a1, a2, b1, b2;
+      frame(a, a1, a2);
+      frame(b, b1, b2);
+      for (int i = 0; i < FaceQuadrature::count; ++i) {
+        EXPECT_GE(distance_to_disk(a.centre + a.r1 * (q.x[i] * a1 + q.y[i] * a2), b), reach) << trial;
+        EXPECT_GE(distance_to_disk(b.centre + b.r1 * (q.x[i] * b1 + q.y[i] * b2), a), reach) << trial;
+      }
     }
   }
-  EXPECT_GT(manifolds, 50);
+  EXPECT_GT(faces, 50);
   EXPECT_GT(singles, 50);
+  EXPECT_GT(apart, 50);
 }
 
 // ---- floe_barrier_contact ----
@@ -627,66 +530,50 @@ TEST(NarrowPhaseBarrier, SinglePoint) {
   const double r2 = 0.0835, wall = 10.05;
   const CoreDisk a = disk({9.6, 1.0, 0.0}, {0, 0, 1}, 0.4167);
   const ContactGeometry g = floe_barrier_contact(a, r2, wall, parallel_cos);
-  ASSERT_EQ(g.count, 1);
+  ASSERT_TRUE(g.touching);
+  EXPECT_EQ(g.share, 1.0);
   const double x_max = 9.6 + 0.4167, overlap = r2 - (wall - x_max);
   EXPECT_NEAR(g.distance, wall - x_max, 1e-12);
-  EXPECT_NEAR(g.points[0].overlap, overlap, 1e-12);
-  expect_vec_near(g.points[0].normal, {1, 0, 0}, 0.0);
+  EXPECT_NEAR(g.single.overlap, overlap, 1e-12);
+  expect_vec_near(g.single.normal, {1, 0, 0}, 0.0);
   // midway between the floe's surface and the wall
-  expect_vec_near(g.points[0].point, {0.5 * (x_max + r2 + wall), 1.0, 0.0}, 1e-12);
-  EXPECT_EQ(floe_barrier_contact(a, r2, 10.2, parallel_cos).count, 0);
+  expect_vec_near(g.single.point, {0.5 * (x_max + r2 + wall), 1.0, 0.0}, 1e-12);
+  EXPECT_FALSE(floe_barrier_contact(a, r2, 10.2, parallel_cos).touching);
 }
 
-TEST(NarrowPhaseBarrier, FlatAgainstWallManifold) {
-  const double r2 = 0.0835, wall = 10.0;
+TEST(NarrowPhaseBarrier, FlatAgainstWallIsTheFaceManifold) {
+  const double r2 = 0.0835;
   for (const Vec3& axis : {Vec3(1, 0, 0), Vec3(-1, 0, 0)}) {
     const CoreDisk a = disk({9.95, 1.0, 0.2}, axis, 0.4167);
-    const ContactGeometry g = floe_barrier_contact(a, r2, wall, parallel_cos);
-    ASSERT_EQ(g.count, 4);
-    EXPECT_NEAR(weight_sum(g), 1.0, 1e-15);
-    Vec3 centroid = Vec3::Zero();
-    double second = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(g.points[i].overlap, r2 - 0.05, 1e-12);
-      EXPECT_NEAR(g.points[i].point.x(), 0.5 * (9.95 + r2 + wall), 1e-12);
-      centroid += g.points[i].weight * g.points[i].point;
-      second += g.points[i].weight * (g.points[i].point - Vec3(0, 1.0, 0.2)).tail<2>().squaredNorm();
-    }
-    EXPECT_NEAR(centroid.y(), 1.0, 1e-12);
-    EXPECT_NEAR(centroid.z(), 0.2, 1e-12);
-    // polar second moment of the disk over its area: r1^2 / 2
-    EXPECT_NEAR(second, 0.4167 * 0.4167 / 2, 1e-12);
+    const ContactGeometry g = floe_barrier_contact(a, r2, 10.0, parallel_cos);
+    EXPECT_TRUE(g.touching);
+    EXPECT_EQ(g.share, 0.0);
+    EXPECT_FALSE(floe_barrier_contact(a, r2, 10.04, parallel_cos).touching);
   }
-}
-
-TEST(NarrowPhaseBarrier, TiltedAgainstWallOverlapIsLinear) {
-  const double r2 = 0.0835, wall = 10.0;
-  const Vec3 axis = Eigen::AngleAxisd(0.05, Vec3::UnitY()) * Vec3::UnitX();
-  const CoreDisk a = disk({9.95, 1.0, 0.2}, axis, 0.4167);
-  const ContactGeometry g = floe_barrier_contact(a, r2, wall, parallel_cos);
-  ASSERT_EQ(g.count, 4);
-  double mean = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const ContactPoint& p = g.points[i];
-    const Vec3 on_disk = p.point - (r2 - 0.5 * p.overlap) * Vec3::UnitX();
-    EXPECT_NEAR((on_disk - a.centre).dot(a.axis), 0.0, 1e-12);
-    EXPECT_NEAR(p.overlap, r2 - (wall - on_disk.x()), 1e-12);
-    mean += p.weight * p.overlap;
-  }
-  EXPECT_NEAR(mean, r2 - 0.05, 1e-12);
-  EXPECT_GT(std::abs(g.points[0].overlap - g.points[1].overlap), 1e-3);
+  // tilted by 6 degrees: handing over, at the rate of its share
+  const double face = std::acos(parallel_cos), h = 1e-7;
+  auto at = [&](double theta) {
+    return floe_barrier_contact(disk({9.95, 1.0, 0.2}, Eigen::AngleAxisd(theta, Vec3::UnitY()) * Vec3::UnitX(), 0.4167),
+                                r2, 10.0, parallel_cos);
+  };
+  const ContactGeometry g = at(0.75 * face);
+  ASSERT_TRUE(g.touching);
+  EXPECT_GT(g.share, 0.0);
+  EXPECT_LT(g.share, 1.0);
+  EXPECT_NEAR(g.rate_theta, (at(0.75 * face + h).share - at(0.75 * face - h).share) / (2 * h), 1e-6 * g.rate_theta);
 }
 
 TEST(NarrowPhaseBarrier, CoreThroughWallIsFlagged) {
   const CoreDisk a = disk({10.1, 0, 0}, {0, 0, 1}, 0.4);
   const ContactGeometry g = floe_barrier_contact(a, 0.08, 10.0, parallel_cos);
   EXPECT_TRUE(g.cores_intersect);
-  ASSERT_EQ(g.count, 1);
-  EXPECT_TRUE(g.points[0].point.allFinite());
+  ASSERT_TRUE(g.touching);
+  EXPECT_TRUE(g.single.point.allFinite());
   const CoreDisk sphere = disk({9.95, 0, 0}, {1, 0, 0}, 0.0);
   const ContactGeometry s = floe_barrier_contact(sphere, 0.08, 10.0, parallel_cos);
-  ASSERT_EQ(s.count, 1);
-  EXPECT_NEAR(s.points[0].overlap, 0.03, 1e-12);
+  ASSERT_TRUE(s.touching);
+  EXPECT_EQ(s.share, 1.0);
+  EXPECT_NEAR(s.single.overlap, 0.03, 1e-12);
 }
 
 }  // namespace

@@ -76,13 +76,12 @@ CheckpointState sample_state() {
   ContactRecord a;
   a.id_a = 3;
   a.id_b = 9;
-  a.count = 4;
-  a.touching = 0b1011;
-  for (int p = 0; p < max_contact_points; ++p) a.tangential[p] = Vec3(p + 0.1, -p - 0.2, p * 1e-9);
+  a.touching = (std::uint64_t{1} << 48) | 0b1011;
+  a.tangential = Vec3(0.1, -0.2, 1e-9);
+  a.twist = -3.25e-7;
   ContactRecord b;
   b.id_a = 9;
   b.id_b = barrier_id;
-  b.count = 1;
   b.touching = 1;
   s.world.contact_history = {a, b};
   s.world.inflow_rng = 0x9E3779B97F4A7C15ull;
@@ -128,9 +127,9 @@ TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
     const ContactRecord &x = r.world.contact_history[k], &y = s.world.contact_history[k];
     EXPECT_EQ(x.id_a, y.id_a);
     EXPECT_EQ(x.id_b, y.id_b);
-    EXPECT_EQ(x.count, y.count);
     EXPECT_EQ(x.touching, y.touching);
-    for (int p = 0; p < max_contact_points; ++p) expect_same(x.tangential[p], y.tangential[p]);
+    expect_same(x.tangential, y.tangential);
+    EXPECT_EQ(bits(x.twist), bits(y.twist));
   }
   EXPECT_EQ(r.world.inflow_rng, s.world.inflow_rng);
   EXPECT_EQ(bits(r.world.next_inflow), bits(s.world.next_inflow));

@@ -123,10 +123,10 @@ TEST(Barrier, TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
   EXPECT_NEAR(elastic.ledger().kinetic / k0, 1.0, energy_tolerance);
 }
 
-// fails: energy error -2.14e-03 at the default dt (goal 1e-3), -1.01e-03 at dt/8; with mu = 0
-// -7.4e-4 at dt, +1.8e-4 at dt/8 (it was -2.3e-2 before the hand-over's couple). What remains
-// is friction's: the springs of the manifold's points are kept per unit weight, so as the
-// hand-over moves weight between points their energy changes without work
+// fails, by a hair: energy error -1.02e-03 at the default dt (goal 1e-3; -2.14e-3 with a
+// spring per manifold point kept per unit weight, -2.3e-2 before the hand-over's couple). The
+// contact now has one tangential spring and a conservative manifold; what remains has not
+// been traced to a term.
 TEST(Barrier, DISABLED_TiltedFloeEdgeOnBalancesEnergy) {
   World w(tilted_scene(5.0, paper_e, paper_mu));
   Watch watch(w);

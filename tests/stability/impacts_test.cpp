@@ -182,8 +182,9 @@ TEST(Impact, ObliqueTiltedRimOntoFlatFloeAt5MetresPerSecond) {
   EXPECT_GT(w.floes().position[1].z(), w.floes().position[0].z());
 }
 
-// fails: energy error +1.53e-02 at the default dt (goal 1e-3; +3.4e-2 before the hand-over's couple): the face manifold of a contact that turns the floes is not conservative
-TEST(Impact, DISABLED_ObliqueTiltedRimOntoFlatFloeBalancesEnergy) {
+// -3.6e-4 at the default dt (it was +1.5e-2 with the face manifold of moving points, whose
+// forces were not the gradient of its energy)
+TEST(Impact, ObliqueTiltedRimOntoFlatFloeBalancesEnergy) {
   World w(tilted_rim_scene(5.0, paper_e, paper_mu));
   Watch watch(w);
   watch.run_until(0.3);

@@ -104,22 +104,30 @@ TEST(Stack, ThreeNearParallelFloesSettleFlat) {
   expect_stack_settles("3 near-parallel floes", 3, 0.0, 4.0, 1e-2, inf);
 }
 
-// fails: the 3-floe stack at rest keeps turning and creeping: spin 1.31e-2 rad/s at 4 s, 1.91e-2 rad/s at 7 s (growing), speed 5.3e-4 m/s at 7 s, where its contact modes have decayed below 1e-7
+// fails: at 7 s the stack still moves at 8.0e-4 m/s and turns at 8.7e-3 rad/s, about its axis
+// and back (no creep: the positions hold to 1e-4 m). These are stick modes of the tangential
+// and twisting springs (~50 and ~30 rad/s), which the paper's law (eq. 2, SPEC §2) leaves
+// undamped: only slip takes their energy. Frictionless, the same kind of landing comes to
+// rest to 1e-14 m/s. Rest to 1e-4 needs a tangential dashpot, which the model does not have.
 TEST(Stack, DISABLED_ThreeNearParallelFloesComeToRestCompletely) {
   // the same stack held to the decay its contact modes imply (e^-22 x 0.5 m/s by 7 s:
   // 1e-4 m/s and 1e-3 rad/s are bars 1000x above it)
   expect_stack_settles("3 near-parallel floes, strict rest", 3, 0.0, 7.0, 1e-4, 1e-3);
 }
 
-// fails: 6 floes offset 0.1 m (every partial stack's centre of mass over the floe below it: statically stable): the top floe tilts past 8 deg, slides off and falls (22.9 m/s at 4 s); the energy error is now -5.2e-4 (it was +3.2e-3, with +547 J at the hand-over, before the hand-over's couple)
+// fails: 6 floes offset 0.1 m (every partial stack's centre of mass over the floe below it:
+// statically stable): the collapse from the tilted drop leaves each contact leaning about
+// 4 degrees (half the face angle, where the manifold starts handing over to the single point),
+// the leans add up, and the top floe slides off (21.6 m/s at 4 s). The energy balances
+// (-1.3e-6), so the lean is held by friction in the vibrating stack, not made by the contact.
 TEST(Stack, DISABLED_SixNearParallelOffsetFloesComeToRest) {
   // six floes, each offset 0.1 m sideways (the stack's centre of mass stays over the
   // base: the offsets turn by 60 degrees from floe to floe); a rafted pile's common case
   expect_stack_settles("6 near-parallel offset floes", 6, 0.1, 4.0, 1e-2, inf);
 }
 
-// fails: worst energy error 9.7e-02 (goal 1e-3; 0.117 before the hand-over's couple); frictionless elastic floe sliding at 0.3 m/s over a fixed one gains energy as it tips off the edge: before the couple +3.3 J at 1.03 s (offset 0.34 m, tilt 4.7 deg, the manifold alone) and +42.8 J at 1.20 s (offset 0.43 m, tilt 8.1 deg); the manifold's forces all act along the mean axis and its overlap region's edge carries energy without a force
-TEST(FaceContact, DISABLED_FrictionlessSlideOffTheEdgeConservesEnergy) {
+// worst error 1.8e-5 (it was 9.7e-2 with the face manifold of moving points)
+TEST(FaceContact, FrictionlessSlideOffTheEdgeConservesEnergy) {
   // e = 1, mu = 0: nothing dissipates, gravity and the contact spring are the only forces,
   // so kinetic + potential + elastic is conserved; the floe slides at constant speed until
   // its centre passes the other's rim, then tips off. SPEC §5's goal of 1e-3 of the energy

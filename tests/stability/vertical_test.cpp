@@ -62,7 +62,10 @@ void expect_vertical_drop(bool settle) {
 
 TEST(Vertical, StandingFloeFallsOntoAnother) { expect_vertical_drop(false); }
 
-// fails: after 5 s the floe lies tilted 3.3 deg (axis z 0.99835) on the fixed one, and the energy error is -3.66e-03 (goal 1e-3; 3.9 deg and +7.5e-2 before the hand-over's couple)
+// fails: after 5 s the floe is at rest (1e-12 m/s by 12 s) tilted 0.93 deg (axis z 0.99987),
+// its centre 0.23 m off the fixed floe's, so that its face overhangs the other's support;
+// the pressure that carries it tilts toward the overhang. Energy error -1.4e-5. The goal
+// (flat to 1e-2 rad) holds only for a floe that lands centred.
 TEST(Vertical, DISABLED_StandingFloeFallsOntoAnotherAndSettlesFlat) { expect_vertical_drop(true); }
 
 }  // namespace
