@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/broad_phase.hpp"
+#include "core/contacts.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/effects/buoyancy.hpp"
 #include "core/effects/drag.hpp"
@@ -189,6 +190,44 @@ void BM_Narrow_Barrier(benchmark::State& state) {
   state.SetLabel(touching > 0 ? "touching" : "apart");
 }
 BENCHMARK(BM_Narrow_Barrier);
+
+// one contact's forces (the face manifold's springs are evaluated with the forces; the narrow
+// phase, BM_Narrow_*, is done once outside the loop); items = contact evaluations
+void run_pair(benchmark::State& state, const Vec3& xb, const Quat& qb) {
+  const FloeShape s = paper_floe();
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  law.stiffness_t = 0.6 * 167e3;
+  law.friction = 0.35;
+  law.damping_ratio = 0.4;
+  const MassModel mass{s.mass, 1.15 * s.mass, s.inertia};
+  FloeArrays f;
+  f.push_back(0, {10, 5, 0}, Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+  f.push_back(1, xb, qb, {0.01, 0, 0}, Vec3::Zero(), false);
+  ContactStage stage(law, s, mass, 8.75, std::nullopt, face_parallel_cos_for(ContactConfig{}.face_angle, s));
+  const std::vector<Vec3> v(f.velocity), w(f.angular_velocity);
+  stage.find_contacts(f);
+  for (auto _ : state) {
+    stage.apply_forces(f, v, w, 1e-3);
+    benchmark::DoNotOptimize(f.force.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("contacts=" + std::to_string(stage.stats().contacts));
+}
+
+void BM_ContactPair_FaceOnFace(benchmark::State& state) {
+  // b lying on a, 2 degrees from parallel, shifted by 0.3 m: the face manifold alone
+  run_pair(state, {10.3, 5.1, 0.160}, Quat(Eigen::AngleAxisd(2.0 * std::numbers::pi / 180, Vec3::UnitY())));
+}
+BENCHMARK(BM_ContactPair_FaceOnFace);
+
+void BM_ContactPair_RimOnFace(benchmark::State& state) {
+  // b tilted 30 degrees with its rim on a's face: the single point alone
+  const double tilt = 30.0 * std::numbers::pi / 180.0;
+  run_pair(state, {9.8, 5.05, 0.167 + 0.4165 * std::sin(tilt) - 0.01}, Quat(Eigen::AngleAxisd(tilt, Vec3::UnitY())));
+}
+BENCHMARK(BM_ContactPair_RimOnFace);
 
 // buoyancy: one below_plane evaluation over a spread of (h, tilt); items = evaluations
 template <class Evaluator>
