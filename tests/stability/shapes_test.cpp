@@ -84,6 +84,7 @@ void expect_tilted_drop(const char* what, double d, double h, double tilt_deg, d
   EXPECT_GT(watch.max_overlap, 0.0);
   EXPECT_LT(watch.max_overlap, bound);
   EXPECT_GT(w.floes().position[1].z(), w.floes().position[0].z()) << "the floe ended below the other";
+  EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
   if (!settle) return;
   // the dropped floe ends flat on the other, above it; at the static overlap m g / k where
   // its face lies wholly over the other's support (the face manifold holds a face out to
@@ -98,7 +99,6 @@ void expect_tilted_drop(const char* what, double d, double h, double tilt_deg, d
   if (offset <= 0.5 * shape.r2) {
     EXPECT_NEAR((h - off.z()) / f_k, 1.0, 0.03);
   }
-  EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
 }
 
 TEST(ThinFloe, TiltedDropOntoAnotherComesToRest) {

@@ -55,9 +55,9 @@ void expect_vertical_drop(bool settle) {
   // centre over the fixed floe's face
   EXPECT_GT(w.floes().position[1].z(), 0.5 * paper_h);
   EXPECT_LT(std::hypot(w.floes().position[1].x() - 10, w.floes().position[1].y() - 5), paper.r1);
+  EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
   if (!settle) return;
   EXPECT_GT(std::abs(floe_axis(w.floes().orientation[1]).z()), std::cos(1e-2)) << "the floe did not end flat";
-  EXPECT_LT(std::abs(watch.relative_error()), energy_tolerance);
 }
 
 TEST(Vertical, StandingFloeFallsOntoAnother) { expect_vertical_drop(false); }
