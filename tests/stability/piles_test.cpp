@@ -119,7 +119,10 @@ TEST(Stack, DISABLED_ThreeNearParallelFloesComeToRestCompletely) {
 // statically stable): the collapse from the tilted drop leaves each contact leaning about
 // 4 degrees (half the face angle, where the manifold starts handing over to the single point),
 // the leans add up, and the top floe slides off (21.6 m/s at 4 s). The energy balances
-// (-1.3e-6), so the lean is held by friction in the vibrating stack, not made by the contact.
+// (-1.3e-6). The premise is a rigid body's: a face contact's rotational stiffness is only
+// k r1^2 / 4 = 7.2 kN m/rad, so a load W off centre by e tilts it by e W / (k r1^2 / 4), 2.6
+// degrees under the bottom floe for e = 5 cm, and the tilts add up the stack. With the face
+// angle at 4 degrees the leans stop at 2 and the stack stands at 4 s; at 16 it falls too.
 TEST(Stack, DISABLED_SixNearParallelOffsetFloesComeToRest) {
   // six floes, each offset 0.1 m sideways (the stack's centre of mass stays over the
   // base: the offsets turn by 60 degrees from floe to floe); a rafted pile's common case
