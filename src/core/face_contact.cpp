@@ -26,3 +26,149 @@ const FaceQuadrature& face_quadrature() {
 }
 
 }  // namespace pancake
+
+namespace pancake {
+
+namespace {
+
+// the band of m_z (the mean axis' vertical part) where the manifold turns from one floe's
+// points to the other's: faces within 30 degrees of vertical
+constexpr double beta_band = 0.5;
+
+// a face point within the window of the other floe's face
+struct FacePoint {
+  Vec3 x;          // on its core disk
+  Vec3 normal;     // unit, from a toward b
+  Vec3 outward;    // unit, across the other's axis away from it (where dchi != 0)
+  double overlap;  // m, reach - height over the other's face plane
+  double w;        // quadrature weight
+  double chi;      // window, (0, 1]
+  double dchi;     // d chi / d(distance from the other's axis), 1/m
+  int bit;
+};
+
+}  // namespace
+
+FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const Vec3& cb,
+                                const Eigen::Matrix3d& rb, double r1, double r2,
+                                const ContactGeometry& g, double k_n, double face_weight) {
+  // The upper floe's points press on the lower floe's face: U_b (b's points against a's
+  // face) where b is above a along the mean axis, U_a below, blended by beta(m_z) where the
+  // faces stand near vertical:
+  //   U_face = (1 - beta) U_a + beta U_b,  beta = smoothstep((m_z + e) / 2e),
+  // with its couple -(U_b - U_a) dbeta/dm_z dm_z/d(turn). A point counts by its window chi
+  // over the other's face: fully within the core's rim, not at all from half of r2 beyond
+  // it, smoothly between; each side's springs share k by chi:
+  //   U_side = (k/2) sum w chi delta+^2 / sum w chi,
+  // so a flat stack has stiffness k however far the faces overlap, and a floe on a tilted
+  // floe feels the slope (its forces follow the lower face's normal). (The rounded rim holds
+  // a flat face pressed by a floe's weight out to about half of r2 beyond the core: there
+  // sqrt(u^2 + z^2) - z = u^2 / 2z, at z = 2 r2 - delta, reaches the static delta = m g / k
+  // for paper floes.)
+  FaceManifold m;
+  const FaceQuadrature& q = face_quadrature();
+  const double reach = 2.0 * r2;
+  const double window = 0.5 * r2;
+  const Vec3 a1 = r1 * ra.col(0), a2 = r1 * ra.col(1), a_axis = ra.col(2);
+  const Vec3 b1 = r1 * rb.col(0), b2 = r1 * rb.col(1), b_axis = rb.col(2);
+  const Vec3 sum_axis = a_axis + g.sign_ab * b_axis;
+  const double len = sum_axis.norm();
+  const double mz = g.side_m * sum_axis.z() / len;
+  double beta = 1.0, dbeta = 0.0;
+  {
+    const double t = (mz + beta_band) / (2.0 * beta_band);
+    if (t <= 0.0) {
+      beta = 0.0;
+    } else if (t < 1.0) {
+      beta = t * t * (3.0 - 2.0 * t);
+      dbeta = 6.0 * t * (1.0 - t) / (2.0 * beta_band);
+    }
+  }
+  std::array<FacePoint, FaceQuadrature::count> pts;
+  // one side: the points of a disk (centre, in-plane axes) against the face of `other`
+  auto side = [&](const Vec3& centre, const Vec3& e1, const Vec3& e2, const Vec3& other, const Vec3& other_axis,
+                  double side_sign, int bit0, bool of_b, double share) {
+    int count = 0;
+    double total = 0.0, pressed = 0.0;
+    for (int i = 0; i < FaceQuadrature::count; ++i) {
+      const Vec3 x = centre + q.x[i] * e1 + q.y[i] * e2;
+      const Vec3 d = x - other;
+      const double h = d.dot(other_axis);
+      const Vec3 lateral = d - h * other_axis;
+      const double rho = lateral.norm();
+      const double t = (r1 + window - rho) / window;
+      if (t <= 0.0) continue;
+      FacePoint& p = pts[count++];
+      p.x = x;
+      p.w = q.weight[i];
+      p.bit = bit0 + i;
+      p.overlap = reach - side_sign * h;
+      // from a toward b: away from a's face for b's points, into b's face for a's
+      p.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
+      if (t >= 1.0) {
+        p.chi = 1.0;
+        p.dchi = 0.0;
+      } else {
+        p.chi = t * t * (3.0 - 2.0 * t);
+        p.dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
+        p.outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
+      }
+      if (side_sign * h <= 0.0) m.cores_intersect = true;
+      total += p.w * p.chi;
+      if (p.overlap > 0.0) pressed += p.w * p.chi * p.overlap * p.overlap;
+    }
+    if (!(total > 0.0)) return 0.0;
+    const double energy = 0.5 * k_n * pressed / total;
+    const double mean_sq = pressed / total;
+    const double weight = face_weight * share;
+    for (int j = 0; j < count; ++j) {
+      const FacePoint& p = pts[j];
+      if (p.overlap > 0.0) {
+        const Vec3 at = of_b ? Vec3(p.x - (r2 - 0.5 * p.overlap) * p.normal) : Vec3(p.x + (r2 - 0.5 * p.overlap) * p.normal);
+        m.entry[m.count++] = {at, p.normal, p.overlap, weight * p.w * p.chi / total, p.bit};
+      }
+      if (p.dchi != 0.0) {
+        // the change of the point's share as it crosses the window: minus dU/drho outward
+        // on the point's floe; the force on b is that for b's points
+        const double sq = p.overlap > 0.0 ? p.overlap * p.overlap : 0.0;
+        const double mag = weight * 0.5 * k_n * p.w * (sq - mean_sq) * p.dchi / total;
+        m.entry[m.count++] = {p.x, (of_b ? -mag : mag) * p.outward, 0.0, 0.0, -1};
+      }
+    }
+    return energy;
+  };
+  const double u_a = beta < 1.0 ? side(ca, a1, a2, cb, b_axis, g.side_b, 0, false, 1.0 - beta) : 0.0;
+  const double u_b = beta > 0.0 ? side(cb, b1, b2, ca, a_axis, g.side_a, face_bit_b, true, beta) : 0.0;
+  m.energy = (1.0 - beta) * u_a + beta * u_b;
+  if (dbeta > 0.0) {
+    // dm_z/d(turn of a) and of b, m = side_m (a + sign b) / |a + sign b|
+    const Vec3 ez = Vec3::UnitZ();
+    const double sz = sum_axis.z() / (len * len * len);
+    const Vec3 dmz_a = g.side_m * (a_axis.cross(ez) / len - sz * g.sign_ab * a_axis.cross(b_axis));
+    const Vec3 dmz_b = g.side_m * g.sign_ab * (b_axis.cross(ez) / len - sz * b_axis.cross(a_axis));
+    const double scale = face_weight * (u_b - u_a) * dbeta;
+    // the torque on a is -scale dmz_a, on b -scale dmz_b
+    m.couple_a = scale * dmz_a;
+    m.couple_b = -scale * dmz_b;
+  }
+  return m;
+}
+
+FaceManifold barrier_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, double r1, double r2,
+                                   double plane_x, double k_n, double face_weight) {
+  // the wall has no edge: every point is over it, and the weights sum to 1
+  FaceManifold m;
+  const FaceQuadrature& q = face_quadrature();
+  const Vec3 a1 = r1 * ra.col(0), a2 = r1 * ra.col(1);
+  const Vec3 ex = Vec3::UnitX();
+  for (int i = 0; i < FaceQuadrature::count; ++i) {
+    const Vec3 x = ca + q.x[i] * a1 + q.y[i] * a2;
+    const double overlap = r2 - (plane_x - x.x());
+    if (overlap <= 0.0) continue;
+    m.energy += q.weight[i] * 0.5 * k_n * overlap * overlap;
+    m.entry[m.count++] = {x + (r2 - 0.5 * overlap) * ex, ex, overlap, face_weight * q.weight[i], i};
+  }
+  return m;
+}
+
+}  // namespace pancake

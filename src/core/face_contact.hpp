@@ -23,6 +23,9 @@
 
 #include <array>
 
+#include "core/narrow_phase.hpp"
+#include "core/vec.hpp"
+
 namespace pancake {
 
 // points of the unit disk (body frame, z = 0) and their weights (summing to 1): 8 on the ring
@@ -39,5 +42,35 @@ const FaceQuadrature& face_quadrature();
 // point
 inline constexpr int face_bit_b = FaceQuadrature::count;
 inline constexpr int single_point_bit = 2 * FaceQuadrature::count;
+
+// The manifold of one contact as the forces stage applies it: its springs (pressed through the
+// contact law, each with its dashpot) and the window's pulls, in order, and its energy.
+struct FaceManifold {
+  struct Entry {
+    Vec3 at;         // m, where it acts (on a, and against it on b)
+    Vec3 vec;        // a spring's unit normal from a toward b; a pull's force on b, N
+    double overlap;  // m (springs)
+    double weight;   // the spring's share of k and of the dashpot, the face's weight included
+    int bit;         // the spring's contact-history bit; -1 for a pull
+  };
+  int count = 0;
+  std::array<Entry, 4 * FaceQuadrature::count> entry;  // the first `count` are set
+  double energy = 0.0;  // J, U_face at full weight
+  // N m, the couples of the hand-over between the floes' points, as ContactStage sums
+  // torques: a gets minus couple_a, b gets couple_b
+  Vec3 couple_a = Vec3::Zero(), couple_b = Vec3::Zero();
+  bool cores_intersect = false;  // a point past the other's face, over it
+};
+
+// Floes a and b (centres, body-to-world rotations; b's centre across the seam already), the
+// narrow phase's sides and signs in g, stiffness k_n; face_weight: the manifold's share 1 - s,
+// by which the springs, pulls and couples are scaled (the energy is not).
+FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const Vec3& cb,
+                                const Eigen::Matrix3d& rb, double r1, double r2,
+                                const ContactGeometry& g, double k_n, double face_weight);
+
+// Floe a's points against the barrier plane x = plane_x.
+FaceManifold barrier_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, double r1, double r2,
+                                   double plane_x, double k_n, double face_weight);
 
 }  // namespace pancake
