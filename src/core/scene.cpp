@@ -31,4 +31,12 @@ const char* to_string(BuoyancyMethod m) {
   return "invalid";  // a value cast from outside the enum
 }
 
+const char* to_string(PileDrag d) {
+  switch (d) {
+    case PileDrag::shielded: return "shielded";
+    case PileDrag::wetted: return "wetted";
+  }
+  return "invalid";
+}
+
 }  // namespace pancake

@@ -24,6 +24,11 @@ enum class RotationScheme {
 
 enum class BuoyancyMethod { table, exact };
 
+// which floes of a pile feel water drag: `shielded` (SPEC §3, the paper's "no drag in the
+// interior of a mass of floes": none on a floe with another floe pressed under it) or
+// `wetted` (every floe partly under water)
+enum class PileDrag { shielded, wetted };
+
 struct RunConfig {
   double duration = 0.0;                // s of simulated time (required, > 0)
   std::uint64_t seed = 1;               // random seed for placement
@@ -86,6 +91,7 @@ struct DragConfig {
   double tangential = 0.06;
   double rotation_inplane = 0.6;
   double rotation_normal = 0.06;
+  PileDrag interior = PileDrag::shielded;
 };
 
 struct AddedMassConfig {
@@ -153,5 +159,6 @@ struct Scene {
 
 const char* to_string(RotationScheme s);
 const char* to_string(BuoyancyMethod m);
+const char* to_string(PileDrag d);
 
 }  // namespace pancake

@@ -194,9 +194,11 @@ Integer read_integer(const toml::node& node, std::string_view key, const Interva
 
 constexpr std::array kRotationSchemes{RotationScheme::walton_braun, RotationScheme::symmetric_split};
 constexpr std::array kBuoyancyMethods{BuoyancyMethod::table, BuoyancyMethod::exact};
+constexpr std::array kPileDrags{PileDrag::shielded, PileDrag::wetted};
 
 constexpr const auto& all_values(RotationScheme) { return kRotationSchemes; }
 constexpr const auto& all_values(BuoyancyMethod) { return kBuoyancyMethods; }
+constexpr const auto& all_values(PileDrag) { return kPileDrags; }
 
 // an enumerator by the name to_string gives it
 template <class Enum>
@@ -426,7 +428,8 @@ const std::vector<TableSchema>& schema() {
                   {field("normal", &DragConfig::normal, kNonNegative),
                    field("tangential", &DragConfig::tangential, kNonNegative),
                    field("rotation_inplane", &DragConfig::rotation_inplane, kNonNegative),
-                   field("rotation_normal", &DragConfig::rotation_normal, kNonNegative)}),
+                   field("rotation_normal", &DragConfig::rotation_normal, kNonNegative),
+                   field("interior", &DragConfig::interior)}),
       scene_table("added_mass", &Scene::added_mass,
                   {field("coefficient", &AddedMassConfig::coefficient, kNonNegative)}),
       scene_table("barrier", &Scene::barrier,

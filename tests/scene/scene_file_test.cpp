@@ -177,6 +177,8 @@ std::vector<BadScene> bad_scenes() {
        {"scene.toml:5: floes.density: floes.density (1010 kg/m^3) must be below water.density"}},
       {"unknown_buoyancy", kMinimal + "[water]\nbuoyancy = \"tables\"\n",
        {"scene.toml:6: water.buoyancy: unknown name \"tables\"", "(valid: \"table\", \"exact\")"}},
+      {"unknown_pile_drag", kMinimal + "[water]\n[drag]\ninterior = \"all\"\n",
+       {"scene.toml:7: drag.interior: unknown name \"all\"", "(valid: \"shielded\", \"wetted\")"}},
       {"coarse_table", kMinimal + "[water]\ntable_resolution = [64, 1]\n",
        {"scene.toml:6: water.table_resolution[1]: must be >= 2, got 1"}},
       {"table_resolution_length", kMinimal + "[water]\ntable_resolution = [64]\n",
@@ -340,6 +342,7 @@ TEST(SceneFile, EmptyTablesSwitchEffectsOnWithDefaults) {
   EXPECT_DOUBLE_EQ(scene.drag->tangential, 0.06);
   EXPECT_DOUBLE_EQ(scene.drag->rotation_inplane, 0.6);
   EXPECT_DOUBLE_EQ(scene.drag->rotation_normal, 0.06);
+  EXPECT_EQ(scene.drag->interior, PileDrag::shielded);
   EXPECT_DOUBLE_EQ(scene.added_mass->coefficient, 0.15);
   EXPECT_DOUBLE_EQ(scene.barrier->position, 300.0);  // default: the domain's far end
   EXPECT_DOUBLE_EQ(scene.inflow->concentration, 0.5);
@@ -385,6 +388,7 @@ normal = 0.5
 tangential = 0.05
 rotation_inplane = 0.4
 rotation_normal = 0.03
+interior = "wetted"
 [added_mass]
 coefficient = 0.0
 [barrier]
@@ -423,6 +427,7 @@ camera = "side"
   EXPECT_DOUBLE_EQ(scene.drag->tangential, 0.05);
   EXPECT_DOUBLE_EQ(scene.drag->rotation_inplane, 0.4);
   EXPECT_DOUBLE_EQ(scene.drag->rotation_normal, 0.03);
+  EXPECT_EQ(scene.drag->interior, PileDrag::wetted);
   EXPECT_DOUBLE_EQ(scene.added_mass->coefficient, 0.0);
   EXPECT_DOUBLE_EQ(scene.barrier->position, 500.0);
   EXPECT_DOUBLE_EQ(scene.inflow->concentration, 0.4);
@@ -515,7 +520,7 @@ TEST(SceneFile, ValidKeysComeFromTheSchema) {
         "barrier.position", "inflow.zone", "output.checkpoint_interval", "render.camera",
         "render.cameras.<name>.fov"})
     EXPECT_EQ(unique.count(key), 1u) << key;
-  EXPECT_EQ(keys.size(), 50u);
+  EXPECT_EQ(keys.size(), 51u);
 }
 
 TEST(SceneFile, NamesOfTheChoices) {

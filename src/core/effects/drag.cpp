@@ -34,8 +34,9 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   const double k_normal = half_rho * drag_.rotation_normal * normal_face_moment(radius);
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
-    // a floe with another pressed under it is inside a pile, shielded from the water
-    if (floes.fixed[i] || (*ctx.covered)[i]) continue;
+    // a floe with another pressed under it is inside a pile, shielded from the water (unless
+    // drag.interior = "wetted")
+    if (floes.fixed[i] || (drag_.interior == PileDrag::shielded && (*ctx.covered)[i])) continue;
     const Vec3& x = floes.position[i];
     const Quat& q = floes.orientation[i];
     const Vec3 axis = floe_axis(q);

@@ -28,8 +28,10 @@ const double m_t = 1.15 * paper.mass;  // with the default added mass
 
 // the drag effect's force and moment on one floe with the given state
 ForceMoment drag_on(const Vec3& x, const Quat& q, const Vec3& v, const Vec3& w, const Wave& wave = {0.0, 100.0, g},
-                    double t = 0.0, bool covered = false) {
-  Drag drag(DragConfig{}, rho_w, paper, wave);
+                    double t = 0.0, bool covered = false, PileDrag interior = PileDrag::shielded) {
+  DragConfig config;
+  config.interior = interior;
+  Drag drag(config, rho_w, paper, wave);
   FloeArrays floes;
   floes.push_back(0, x, q, v, w, false);
   const std::vector<Vec3> velocity{v}, angular{w};
@@ -98,8 +100,14 @@ TEST(DragEffect, NoDragOutOfTheWaterWhenCoveredOrMovingWithTheWater) {
   // tilted, its rim reaches lower: r1 sin(tilt) + r2
   const Quat q(Eigen::AngleAxisd(0.5, Vec3::UnitY()));
   EXPECT_GT(drag_on({0, 0, paper.r2 + 0.1}, q, v, w).force.norm(), 0.0);
-  // a floe with another pressed under it
+  // a floe with another pressed under it; with drag.interior = "wetted" it feels the same
+  // drag as an exposed one
   EXPECT_EQ(drag_on({0, 0, 0}, Quat::Identity(), v, w, {0.0, 100.0, g}, 0.0, true).force.norm(), 0.0);
+  const ForceMoment open = drag_on({0, 0, 0}, Quat::Identity(), v, w);
+  const ForceMoment wetted = drag_on({0, 0, 0}, Quat::Identity(), v, w, {0.0, 100.0, g}, 0.0, true, PileDrag::wetted);
+  EXPECT_GT(open.force.norm(), 0.0);
+  EXPECT_EQ(wetted.force, open.force);
+  EXPECT_EQ(wetted.moment, open.moment);
   // moving with the wave's water: no relative velocity
   const Wave wave{3.5, 100.0, g};
   const ForceMoment with_water = drag_on({12, 0, 0}, Quat::Identity(), wave.velocity(12, 3.0), Vec3::Zero(), wave, 3.0);
