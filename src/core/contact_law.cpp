@@ -181,34 +181,4 @@ TwistMoment twist_spring_moment(const ContactLaw& law, double r1, double cap, do
   return out;
 }
 
-PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
-                               const BodyMotion& a, const BodyMotion& b, double dt,
-                               bool new_contact, Vec3& tangential) {
-  PointForce out;
-  const Vec3& n = cp.normal;
-  // velocity of b relative to a at the contact point
-  const double un = (b.velocity_at(cp.point) - a.velocity_at(cp.point)).dot(n);
-  out.approach_speed = -un;
-  if (cp.overlap <= 0.0) {
-    // lifted off: no force, the spring relaxes
-    tangential.setZero();
-    return out;
-  }
-  const NormalForce fn = normal_point_force(law, cp.weight, cp.overlap, un, viscosity, dt, new_contact);
-  out.normal_force = fn.force;
-  out.damping_force = fn.damping;
-  // the point's share of the tangential stiffness: the spring is kept per unit of it
-  ContactLaw scaled = law;
-  scaled.stiffness_t = cp.weight * law.stiffness_t;
-  const double part = new_contact && un < 0.0 ? std::min(1.0, cp.overlap / (-un) / dt) : 1.0;
-  const TangentialForce ft = tangential_spring_force(
-      scaled, n, fn.force, b.step_velocity_at(cp.point) - a.step_velocity_at(cp.point), dt, part, tangential);
-  out.friction_loss = ft.friction_loss;
-  out.slipping = ft.slipping;
-  out.sliding = ft.sliding;
-  out.elastic_energy = fn.elastic_energy + ft.energy;
-  out.force_on_b = fn.force * n + ft.force;
-  return out;
-}
-
 }  // namespace pancake

@@ -4,7 +4,6 @@
 
 #include <cstdint>
 
-#include "core/narrow_phase.hpp"
 #include "core/vec.hpp"
 
 namespace pancake {
@@ -29,32 +28,6 @@ struct ContactLaw {
 
   // normal viscosity k_nv for a pair with effective mass m_eff (kg)
   double viscosity(double m_eff) const;
-};
-
-// the rigid-body motion of one side of a contact
-struct BodyMotion {
-  Vec3 centre;
-  Vec3 velocity;          // m/s at the force evaluation (for the dashpot)
-  Vec3 angular_velocity;  // rad/s, world
-  Vec3 step_velocity;     // m/s over the step just taken (for the tangential spring)
-  Vec3 step_angular_velocity;
-  Vec3 velocity_at(const Vec3& p) const { return velocity + angular_velocity.cross(p - centre); }
-  Vec3 step_velocity_at(const Vec3& p) const {
-    return step_velocity + step_angular_velocity.cross(p - centre);
-  }
-};
-
-// what one contact point did this step
-struct PointForce {
-  Vec3 force_on_b = Vec3::Zero();  // N; a gets the opposite
-  double normal_force = 0.0;       // N, >= 0
-  double damping_force = 0.0;      // N, part of normal_force beyond the spring (may be < 0 when clamped)
-  double approach_speed = 0.0;     // m/s, delta_dot
-  double elastic_energy = 0.0;     // J stored in the normal and tangential springs
-  double friction_loss = 0.0;      // J lost to friction this step (the cap shrank under a loaded
-                                   // spring, or the spring slid at the cap)
-  bool slipping = false;           // the cap acted this step
-  bool sliding = false;            // the spring slid at the cap: its force works against the slip
 };
 
 // Normal force at one point of weight w (its share of k and of the viscosity): the spring
@@ -98,10 +71,5 @@ struct TwistMoment {
 };
 TwistMoment twist_spring_moment(const ContactLaw& law, double r1, double cap, double spin, double dt,
                                 double part, double& moment);
-
-// Both at one contact point of weight cp.weight (a contact of one point).
-PointForce contact_point_force(const ContactLaw& law, const ContactPoint& cp, double viscosity,
-                               const BodyMotion& a, const BodyMotion& b, double dt,
-                               bool new_contact, Vec3& tangential);
 
 }  // namespace pancake

@@ -354,8 +354,11 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   const double pcos = std::clamp(parallel_cos, -1.0, 2.0);
   const double cos_theta = std::min(1.0, std::abs(cos_ab));
   g.share_theta = a.r1 + b.r1 > 0.0 ? single_point_share_cos(cos_theta, pcos) : 1.0;
+  const Vec3 axb = a.axis.cross(b.axis);
+  const double sin_theta = axb.norm();
+  const double ha = delta.dot(a.axis);
   if (g.share_theta < 1.0) {
-    const double ha = delta.dot(a.axis), hb = delta.dot(b_axis);
+    const double hb = delta.dot(b_axis);
     const double rho2 = std::max(0.0, delta.squaredNorm() - 0.5 * (ha * ha + hb * hb));
     const double rho = std::sqrt(rho2);
     const double t = (rho / (a.r1 + b.r1) - lateral_share_from) / (1.0 - lateral_share_from);
@@ -371,8 +374,6 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     }
     if (g.share_theta > 0.0) {
       // theta = acos |a . b|: turning a by e changes it by -sign(a . b) e . (a x b) / sin(theta)
-      const Vec3 axb = a.axis.cross(b.axis);
-      const double sin_theta = axb.norm();
       const double rate = single_point_share_rate(std::acos(cos_theta), std::acos(std::min(1.0, pcos)));
       if (rate > 0.0 && sin_theta > 0.0) {
         g.rate_theta = rate;
@@ -387,10 +388,9 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     // the faces: each core disk lies within r1 sin(theta) of the plane through its centre
     // parallel to the other's face, so none of its points is in reach when that plane is
     // farther than reach + r1 sin(theta) from the other's centre
-    const double ha = delta.dot(a.axis), hb = -delta.dot(b.axis);
+    const double hb = -delta.dot(b.axis);
     g.side_a = std::copysign(1.0, ha);
     g.side_b = std::copysign(1.0, hb);
-    const double sin_theta = a.axis.cross(b.axis).norm();
     face = std::abs(hb) - a.r1 * sin_theta < reach || std::abs(ha) - b.r1 * sin_theta < reach;
     const Vec3 mean = (a.axis + b_axis).normalized();
     g.sign_ab = sign_ab;
@@ -411,7 +411,7 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
       n = dn > 1e-9 * scale ? Vec3(delta / dn) : b.axis;
     }
     const double overlap = reach - cp.distance;
-    g.single = {cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap, g.share};
+    g.single = {cp.on_a + (r2a - 0.5 * overlap) * n, n, overlap};
     if (overlap > 0.0) g.touching = true;
     if (!face) g.normal = n;
   }
@@ -447,7 +447,7 @@ ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane
     g.distance = cp.distance;
     g.cores_intersect = cp.distance <= 0.0;
     const double overlap = r2a - cp.distance;
-    g.single = {cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap, g.share};
+    g.single = {cp.on_a + (r2a - 0.5 * overlap) * ex, ex, overlap};
     if (overlap > 0.0) g.touching = true;
   }
   return g;

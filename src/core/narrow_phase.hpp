@@ -41,8 +41,7 @@ ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x);
 struct ContactPoint {
   Vec3 point;      // m, world position where the force acts (middle of the overlap)
   Vec3 normal;     // unit, from a toward b (for the barrier: +x)
-  double overlap;  // m, delta at this point (may be <= 0 for a manifold point that has lifted off)
-  double weight;   // share of the pair's stiffness carried by this point
+  double overlap;  // m, delta at this point (<= 0: out of reach)
 };
 
 // What the narrow phase decides about a pair. Its contact energy is the blend
@@ -62,8 +61,8 @@ struct ContactGeometry {
   bool touching = false;         // something may press: the forces stage evaluates the pair
   bool cores_intersect = false;  // the core disks themselves interpenetrate: a numerical failure
   double share = 1.0;            // s, of the single point (1: no face manifold)
-  // the single closest-point contact, where share > 0 (weight 1; overlap <= 0: out of reach)
-  ContactPoint single{Vec3::Zero(), Vec3::UnitX(), 0.0, 1.0};
+  // the single closest-point contact, where share > 0 (its weight is the share)
+  ContactPoint single{Vec3::Zero(), Vec3::UnitX(), 0.0};
   double distance = 0.0;  // between the core disks, where share > 0 (else 0)
   Vec3 normal = Vec3::UnitX();  // from a toward b: the single point's, or the mean axis
   // faces: b lies on the +axis side of a (side_a = +1) or the other (-1); a of b (side_b)

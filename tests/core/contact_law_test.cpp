@@ -47,53 +47,52 @@ TEST(ContactLaw, TextbookDampingGivesTooMuchReboundWithoutTension) {
 
 TEST(ContactLaw, NeverPullsAndCapsFriction) {
   ContactLaw law{1000.0, 600.0, 0.5, 0.5};
-  ContactPoint cp{Vec3(0, 0, 0), Vec3(1, 0, 0), 0.001, 1.0};
-  const BodyMotion a{Vec3(-1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  // b separating fast: the dashpot would pull, the law gives zero
-  const BodyMotion b_away{Vec3(1, 0, 0), Vec3(10, 0, 0), Vec3::Zero(), Vec3(10, 0, 0), Vec3::Zero()};
+  const Vec3 n(1, 0, 0);
+  const double overlap = 0.001;
+  // b separating fast: the dashpot would pull, the law gives zero, and no friction with it
+  NormalForce f = normal_point_force(law, 1.0, overlap, 10.0, law.viscosity(1.0), 1e-3, false);
   Vec3 t = Vec3::Zero();
-  PointForce f = contact_point_force(law, cp, law.viscosity(1.0), a, b_away, 1e-3, false, t);
-  EXPECT_EQ(f.normal_force, 0.0);
-  EXPECT_EQ(f.force_on_b.norm(), 0.0);
+  TangentialForce ft = tangential_spring_force(law, n, f.force, Vec3(10, 0, 0), 1e-3, 1.0, t);
+  EXPECT_EQ(f.force, 0.0);
+  EXPECT_EQ(ft.force.norm(), 0.0);
 
-  // b at rest, sliding sideways: the tangential force is capped at mu F_n, against the slip
-  const BodyMotion b_slide{Vec3(1, 0, 0), Vec3(0, 5, 0), Vec3::Zero(), Vec3(0, 5, 0), Vec3::Zero()};
+  // b at rest along n, sliding sideways: the tangential force is capped at mu F_n, against the slip
+  const Vec3 slide(0, 5, 0);
   t.setZero();
-  f = contact_point_force(law, cp, 0.0, a, b_slide, 1e-2, false, t);
-  EXPECT_NEAR(f.normal_force, 1.0, 1e-12);
+  f = normal_point_force(law, 1.0, overlap, 0.0, 0.0, 1e-2, false);
+  ft = tangential_spring_force(law, n, f.force, slide, 1e-2, 1.0, t);
+  EXPECT_NEAR(f.force, 1.0, 1e-12);
   EXPECT_NEAR(t.norm(), 0.5, 1e-12);
   EXPECT_LT(t.y(), 0.0);
-  EXPECT_TRUE(f.slipping);
-  EXPECT_TRUE(f.sliding);
+  EXPECT_TRUE(ft.slipping);
+  EXPECT_TRUE(ft.sliding);
   // the spring went from nothing to the cap (0.5 N, 0.5^2 / 1200 J stored) while the floes
   // moved 0.05 m: the work of the force at the step's middle, 0.25 N x 0.05 m, less what the
   // spring keeps, is lost, and never more than the cap over the whole stretch
-  EXPECT_NEAR(f.friction_loss, 0.25 * 0.05 - 0.25 / 1200.0, 1e-15);
-  EXPECT_LT(f.friction_loss, 0.5 * 0.05);
+  EXPECT_NEAR(ft.friction_loss, 0.25 * 0.05 - 0.25 / 1200.0, 1e-15);
+  EXPECT_LT(ft.friction_loss, 0.5 * 0.05);
 
   // the next step slides on at the cap: the cap times the stretch is lost, the spring keeps
   // its energy
-  f = contact_point_force(law, cp, 0.0, a, b_slide, 1e-2, false, t);
-  EXPECT_TRUE(f.sliding);
-  EXPECT_NEAR(f.friction_loss, 0.5 * 0.05, 1e-15);
+  ft = tangential_spring_force(law, n, f.force, slide, 1e-2, 1.0, t);
+  EXPECT_TRUE(ft.sliding);
+  EXPECT_NEAR(ft.friction_loss, 0.5 * 0.05, 1e-15);
 
   // below the cap the spring only stores: nothing is lost
-  const BodyMotion b_creep{Vec3(1, 0, 0), Vec3(0, 0.01, 0), Vec3::Zero(), Vec3(0, 0.01, 0), Vec3::Zero()};
   t.setZero();
-  f = contact_point_force(law, cp, 0.0, a, b_creep, 1e-3, false, t);
-  EXPECT_FALSE(f.slipping);
-  EXPECT_EQ(f.friction_loss, 0.0);
+  ft = tangential_spring_force(law, n, f.force, Vec3(0, 0.01, 0), 1e-3, 1.0, t);
+  EXPECT_FALSE(ft.slipping);
+  EXPECT_EQ(ft.friction_loss, 0.0);
 }
 
 TEST(ContactLaw, StoredTangentialForceTurnsWithTheContact) {
   ContactLaw law{1000.0, 600.0, 10.0, 0.0};
-  const BodyMotion still_a{Vec3(-1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  const BodyMotion still_b{Vec3(1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   // a stored force in the old tangent plane (normal +x), then the normal turns to +y
   Vec3 t(0, 0.3, 0.4);
-  ContactPoint cp{Vec3::Zero(), Vec3(0, 1, 0), 0.001, 1.0};
-  contact_point_force(law, cp, 0.0, still_a, still_b, 1e-3, false, t);
-  EXPECT_NEAR(t.dot(cp.normal), 0.0, 1e-15);
+  const Vec3 n(0, 1, 0);
+  const NormalForce f = normal_point_force(law, 1.0, 0.001, 0.0, 0.0, 1e-3, false);
+  tangential_spring_force(law, n, f.force, Vec3::Zero(), 1e-3, 1.0, t);
+  EXPECT_NEAR(t.dot(n), 0.0, 1e-15);
   EXPECT_NEAR(t.norm(), 0.5, 1e-15);
 }
 

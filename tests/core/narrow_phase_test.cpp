@@ -396,7 +396,6 @@ TEST(NarrowPhaseFloeFloe, CoplanarEdgeToEdgeIsOnePoint) {
   const double s = 0.9 - 2 * 0.4167;
   EXPECT_NEAR(g.distance, s, 1e-12);
   EXPECT_NEAR(g.single.overlap, 2 * r2 - s, 1e-12);
-  EXPECT_EQ(g.single.weight, 1.0);
   expect_vec_near(g.single.normal, {1, 0, 0}, 1e-12);
   expect_vec_near(g.single.point, {0.45, 0, 0}, 1e-9);
   expect_vec_near(g.normal, {1, 0, 0}, 1e-12);
