@@ -45,6 +45,12 @@ void Progress::update(double sim_time, std::size_t floes) {
   std::fflush(stderr);
 }
 
+void Progress::message(const std::string& line) {
+  if (tty_ && !quiet_) std::fprintf(stderr, "\r%*s\r", 110, "");
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
 void Progress::finish(double sim_time) {
   if (quiet_) return;
   const double wall =

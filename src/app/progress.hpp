@@ -13,6 +13,8 @@ class Progress {
   // call often; draws at most a few times a second (terminal) or every 10 s (log)
   void update(double sim_time, std::size_t floes);
   void finish(double sim_time);
+  // a line for the user (a warning) between progress lines, even with quiet
+  void message(const std::string& line);
 
  private:
   double total_;

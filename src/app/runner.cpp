@@ -56,6 +56,31 @@ void print_time_breakdown(const World& world, double wall) {
   row("output, other", std::max(0.0, wall - accounted));
 }
 
+// the first time a floe's core reaches past the barrier; the run goes on
+std::string overrun_warning(const World& world, const ContactStepStats& c) {
+  const Scene& s = world.scene();
+  const double hold = s.contact->stiffness * world.shape().r2;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "pancake run: warning: at step %llu, t = %.3f s, floe %u's core is %.3g m past the barrier: the ice "
+                "pushes harder than the wall's contact spring holds over the rim (k_n r2 = %.3g kN for a floe flat "
+                "against it). The wall still pushes back along -x, so the force on it stays right; the run goes on "
+                "and counts these in run.json (barrier_overrun)",
+                static_cast<unsigned long long>(world.steps()), world.time(), c.overrun_floe, c.barrier_overrun_depth,
+                hold / 1e3);
+  return line;
+}
+
+std::string overrun_summary(const World& world, const BarrierOverrun& o) {
+  char line[384];
+  std::snprintf(line, sizeof line,
+                "pancake run: floes' cores were past the barrier in %llu floe-steps (the run has %llu steps); the "
+                "deepest %.3g m (floe %u at t = %.3f s), the first at t = %.3f s (run.json: barrier_overrun)",
+                static_cast<unsigned long long>(o.floe_steps), static_cast<unsigned long long>(world.steps()),
+                o.deepest, o.deepest_floe, o.deepest_time, o.first_time);
+  return line;
+}
+
 // wall_seconds of the run.json a killed run left (0 when it cannot be read): the wall time
 // spent up to its last checkpoint, near enough
 double previous_wall_seconds(const std::filesystem::path& run_dir) {
@@ -147,6 +172,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     s.next_snapshot = next_snapshot;
     s.next_checkpoint = next_checkpoint;
     s.floe_steps = info.floe_steps;
+    s.overrun = info.overrun;
     // the series file and run.json (with the wall time so far, which a resumed run adds to)
     // first, so that what the folder shows is never behind its checkpoint
     series.write(series_file);
@@ -168,6 +194,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     next_snapshot = c.next_snapshot;
     next_checkpoint = c.next_checkpoint;
     info.floe_steps = c.floe_steps;
+    info.overrun = c.overrun;
     wall_before = previous_wall_seconds(options.out);
     info.wall_seconds = wall_before;
     checkpoint.reset();
@@ -192,6 +219,9 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     world.step();
     info.floe_steps += world.floes().size();
     series.add_step(world);
+    if (const ContactStepStats* c = world.contact_stats();
+        c && info.overrun.add(c->barrier_overruns, c->barrier_overrun_depth, c->overrun_floe, world.time()))
+      progress.message(overrun_warning(world, *c));
     const bool row_due = world.time() >= next_row - 0.5 * dt;
     if (row_due) {
       series.add_row(world);
@@ -240,6 +270,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
                  failure.c_str(), (options.out / "snapshots").c_str(), (options.out / "checkpoint").c_str());
     return status;
   }
+  if (info.overrun.floe_steps > 0) progress.message(overrun_summary(world, info.overrun));
   if (!options.quiet) {
     print_time_breakdown(world, wall);
     std::printf("%.3g floe-steps/s; energy balance error %.2e; output in %s\n",

@@ -275,9 +275,27 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
     const ContactRecord& rec = next_history_[k];
     floes.force[c.a] -= r.force_on_b;
     floes.torque[c.a] -= r.torque_on_a;
+    // passing through: core disks that cut each other have no closest direction left to push
+    // apart along. Against the barrier the normal stays +x however deep the overlap: a core
+    // past the wall is an overrun, counted, and a floe is passing through only once all of it
+    // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
+    bool through = false;
     if (c.barrier) {
       stats_.barrier_force += r.force_on_b.x();
+      const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
+      const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
+      const double x = floes.position[c.a].x();
+      const double past = x + core_reach - *barrier_x_;
+      if (past > 0.0) {
+        ++stats_.barrier_overruns;
+        if (past > stats_.barrier_overrun_depth) {
+          stats_.barrier_overrun_depth = past;
+          stats_.overrun_floe = rec.id_a;
+        }
+      }
+      through = x - core_reach - shape_.r2 >= *barrier_x_;
     } else {
+      through = c.geometry.cores_intersect || r.cores_intersect;
       floes.force[c.b] += r.force_on_b;
       floes.torque[c.b] += r.torque_on_b;
     }
@@ -289,11 +307,6 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
       stats_.worst_a = rec.id_a;
       stats_.worst_b = rec.id_b;
     }
-    // passing through: core disks that cut each other have no closest direction left to push
-    // apart along; against the barrier the normal stays +x however deep the overlap, so there
-    // a floe is passing through once its centre reaches the wall
-    const bool through = c.barrier ? floes.position[c.a].x() >= *barrier_x_
-                                   : c.geometry.cores_intersect || r.cores_intersect;
     if (through && stats_.interpenetrations++ == 0) {
       stats_.cut_a = rec.id_a;
       stats_.cut_b = rec.id_b;

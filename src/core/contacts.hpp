@@ -38,8 +38,15 @@ struct ContactStepStats {
   double elastic_energy = 0.0;        // J in the springs now
   double friction_loss = 0.0;         // J dissipated by friction this step (cap shrinking, sliding)
   double abs_power = 0.0;             // W, sum of |F . u| over points (energy moving through contacts)
-  std::size_t interpenetrations = 0;  // pairs passing through: core disks that intersect, or a floe whose centre reached the barrier
+  std::size_t interpenetrations = 0;  // pairs passing through: core disks that intersect, or a floe wholly behind the barrier
   std::uint32_t cut_a = 0, cut_b = 0;     // ids of the first such pair (cut_b: barrier_id for the barrier)
+  // floes whose core disk reaches past the barrier: pressed harder than the wall's spring holds
+  // over the rim's r2 (k_n r2 for a floe flat against it). The wall's normal stays +x however
+  // deep, so the law still pushes them back and the force on the wall is still what the floes
+  // push with; these are counted and reported, not stopped (SPEC.md section 2)
+  std::size_t barrier_overruns = 0;
+  double barrier_overrun_depth = 0.0;      // m, the deepest core's reach past the wall
+  std::uint32_t overrun_floe = 0;          // id of that floe
   double max_overlap = 0.0;           // m, largest overlap delta
   std::uint32_t worst_a = 0, worst_b = 0;  // ids of the pair with the largest overlap
 };

@@ -48,12 +48,12 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
   }
 
   // a floe passing through another (their core disks cut each other: the contact spring,
-  // which reaches the thickness, was overrun) or through the barrier (its centre reached it)
+  // which reaches the thickness, was overrun) or through the barrier (all of it behind the wall)
   if (const ContactStepStats* c = world.contact_stats(); c && c->interpenetrations > 0) {
     p.what = "core disks cut each other";
     p.floes = {c->cut_a};
     if (c->cut_b == barrier_id) {
-      p.what = "a floe's centre crossed the barrier";
+      p.what = "a floe crossed the barrier (all of it is behind the wall)";
       p.barrier = true;
     } else {
       p.floes.push_back(c->cut_b);

@@ -208,6 +208,12 @@ std::string encode_checkpoint(const CheckpointState& s) {
   p.f64(s.next_snapshot);
   p.f64(s.next_checkpoint);
   p.u64(s.floe_steps);
+  p.u64(s.overrun.floe_steps);
+  p.f64(s.overrun.first_time);
+  p.u32(s.overrun.first_floe);
+  p.f64(s.overrun.deepest);
+  p.f64(s.overrun.deepest_time);
+  p.u32(s.overrun.deepest_floe);
 
   Writer file;
   file.out.append(magic);
@@ -227,8 +233,8 @@ CheckpointState decode_checkpoint(std::string_view bytes, const std::string& sou
   Reader header(bytes.substr(magic.size(), 12), source);
   const std::uint32_t version = header.u32();
   const std::uint64_t length = header.u64();
-  if (version != checkpoint_version)
-    head.bad("format version " + std::to_string(version) + ", this pancake reads version " +
+  if (version != checkpoint_version && version != 4)
+    head.bad("format version " + std::to_string(version) + ", this pancake reads versions 4 to " +
              std::to_string(checkpoint_version));
   if (length > bytes.size() - header_size || bytes.size() - header_size - length != digest_size)
     head.bad(bytes.size() - header_size < length + digest_size ? "it ends early: truncated"
@@ -262,6 +268,14 @@ CheckpointState decode_checkpoint(std::string_view bytes, const std::string& sou
   s.next_snapshot = r.f64();
   s.next_checkpoint = r.f64();
   s.floe_steps = r.u64();
+  if (version >= 5) {
+    s.overrun.floe_steps = r.u64();
+    s.overrun.first_time = r.f64();
+    s.overrun.first_floe = r.u32();
+    s.overrun.deepest = r.f64();
+    s.overrun.deepest_time = r.f64();
+    s.overrun.deepest_floe = r.u32();
+  }
   if (!r.at_end()) r.bad("bytes left over after the last field");
   return s;
 }

@@ -13,12 +13,14 @@
 #include <string_view>
 
 #include "core/world.hpp"
+#include "io/run_info.hpp"
 
 namespace pancake {
 
 // 3: the ledger keeps the dashpot loss of the next half kick; 4: one tangential spring and
-// 64 point bits per contact (the face manifold of fixed points)
-inline constexpr std::uint32_t checkpoint_version = 4;
+// 64 point bits per contact (the face manifold of fixed points); 5: the barrier overrun tally.
+// Version 4 is still read (its tally starts at zero where it resumes: the physics is the same)
+inline constexpr std::uint32_t checkpoint_version = 5;
 
 struct CheckpointState {
   // the scene it belongs to: a resumed run refuses another scene
@@ -42,6 +44,8 @@ struct CheckpointState {
   // run.json's floe-step count (wall time is not here: a checkpoint is a function of the run
   // alone, the same bytes for the same scene; run.json carries the wall time so far)
   std::uint64_t floe_steps = 0;
+  // run.json's barrier overrun tally so far
+  BarrierOverrun overrun{};
 };
 
 std::string encode_checkpoint(const CheckpointState& state);

@@ -7,6 +7,22 @@
 
 namespace pancake {
 
+bool BarrierOverrun::add(std::size_t floes, double depth, std::uint32_t floe, double time) {
+  if (floes == 0) return false;
+  const bool first = floe_steps == 0;
+  floe_steps += floes;
+  if (first) {
+    first_time = time;
+    first_floe = floe;
+  }
+  if (depth > deepest) {
+    deepest = depth;
+    deepest_time = time;
+    deepest_floe = floe;
+  }
+  return first;
+}
+
 std::string run_json(const World& world, const RunInfo& info) {
   const Scene& s = world.scene();
   const FloeShape& f = world.shape();
@@ -54,6 +70,17 @@ std::string run_json(const World& world, const RunInfo& info) {
       .field("work_drag", l.work_drag)
       .field("energy_error", l.relative_error())
       .end_object();
+  if (s.barrier) {
+    const BarrierOverrun& o = info.overrun;
+    j.begin_object("barrier_overrun")
+        .field("floe_steps", static_cast<unsigned long long>(o.floe_steps))
+        .field("first_time", o.first_time)
+        .field("first_floe", static_cast<unsigned long long>(o.first_floe))
+        .field("deepest", o.deepest)
+        .field("deepest_time", o.deepest_time)
+        .field("deepest_floe", static_cast<unsigned long long>(o.deepest_floe))
+        .end_object();
+  }
   j.field("status", info.status);
   j.end_object();
   return j.str();

@@ -10,11 +10,25 @@
 
 namespace pancake {
 
+// floes whose core disk reached past the barrier (core/contacts.hpp), over the whole run
+struct BarrierOverrun {
+  std::uint64_t floe_steps = 0;   // sum over steps of the floes past the wall
+  double first_time = -1.0;       // s, when the first one did (-1: never)
+  std::uint32_t first_floe = 0;
+  double deepest = 0.0;           // m, the deepest reach of a core past the wall
+  double deepest_time = 0.0;      // s
+  std::uint32_t deepest_floe = 0;
+
+  // adds one step's count; true when it is the run's first overrun
+  bool add(std::size_t floes, double depth, std::uint32_t floe, double time);
+};
+
 struct RunInfo {
   std::string status = "running";  // running | completed | failed: reason
   double wall_seconds = 0.0;
   int threads = 1;
   std::uint64_t floe_steps = 0;   // sum over steps of the floes present
+  BarrierOverrun overrun;         // written when the scene has a barrier
 };
 
 std::string run_json(const World& world, const RunInfo& info);

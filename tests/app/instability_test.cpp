@@ -3,6 +3,8 @@
 // snapshot and a checkpoint for inspection.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -96,24 +98,60 @@ TEST(RunStops, WhenCoreDisksCutEachOther) {
   EXPECT_TRUE(contains(r.output, "floe 0 and floe 1")) << r.output;
 }
 
-// at 60 m/s the barrier's spring (167 kN/m) takes the floe's 245 kJ only over 1.7 m, more than
-// the floe's radius: its centre reaches the wall
+// The wall's law is linear (spring and calibrated dashpot), so the overlap at which it stops a
+// floe grows in proportion to the speed: 0.77 m at 60 m/s, where the floe comes back out
+// (RunGoesOn.WhenAFloesCoreIsPushedPastTheBarrier, at 10 m/s). At 120 m/s it would be 1.5 m, past the floe's 1 m extent: all of the
+// floe goes behind the wall, and there the run stops.
 TEST(RunStops, WhenAFloeCrossesTheBarrier) {
   TempDir dir("pancake-instability");
-  const CommandResult r = run_in(dir, head_on_scene(60.0, true, "energy_tolerance = 1e30\n"));
+  const CommandResult r = run_in(dir, head_on_scene(120.0, true, "energy_tolerance = 1e30\n"));
   expect_failure_kept(dir, r);
   EXPECT_TRUE(contains(r.output, "crossed the barrier")) << r.output;
   EXPECT_TRUE(contains(r.output, "floe 0 and the barrier")) << r.output;
 }
 
-// the same collision at 1 m/s stays far from the cores (peak overlap 19 mm) and completes
-// and with the default settings the same impact is stopped too
+// the number of "key": in run.json's barrier_overrun object
+double overrun_number(const std::string& json, const std::string& key) {
+  const std::size_t object = json.find("\"barrier_overrun\":");
+  if (object == std::string::npos) return NAN;
+  const std::size_t at = json.find("\"" + key + "\":", object);
+  if (at == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + json.find(':', at) + 1, nullptr);
+}
+
+// At 10 m/s the undamped peak overlap against the wall is v sqrt(m/k) = 0.2565 m: the core
+// reaches past the wall (overlap > r2 = 0.0835 m) by at most 0.173 m, and the dashpot makes it
+// less. The wall's normal is +x at any depth, so the floe is pushed back out: the run is not
+// stopped, it warns once and counts the overrun in run.json.
+TEST(RunGoesOn, WhenAFloesCoreIsPushedPastTheBarrier) {
+  TempDir dir("pancake-instability");
+  const CommandResult r = run_in(dir, head_on_scene(10.0, true));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "warning: at step ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "past the barrier")) << r.output;
+  const std::string json = read_file(dir / "out" / "run.json");
+  EXPECT_TRUE(contains(json, "\"status\": \"completed\"")) << json;
+  const double undamped_reach = 10.0 * std::sqrt(109.8998 / 167e3) - 0.0835;
+  const double deepest = overrun_number(json, "deepest");
+  EXPECT_GT(deepest, 0.0) << json;
+  EXPECT_LT(deepest, undamped_reach) << json;
+  // the core is past the wall for a part of the contact, a contact period of pi sqrt(m/k) =
+  // 0.08 s at most, so 0 < floe-steps < 0.08 s / dt
+  const double floe_steps = overrun_number(json, "floe_steps");
+  const double dt = std::strtod(json.c_str() + json.find(':', json.find("\"dt\":")) + 1, nullptr);
+  EXPECT_GT(floe_steps, 0.0) << json;
+  EXPECT_LT(floe_steps, M_PI * std::sqrt(109.8998 / 167e3) / dt) << json;
+  EXPECT_GT(overrun_number(json, "first_time"), 0.0) << json;
+}
+
+// with the default settings the same impact is stopped too
 TEST(RunStops, AnImpactTooFastForTheStepIsStoppedWithDefaults) {
   TempDir dir("pancake-instability");
-  const CommandResult r = run_in(dir, head_on_scene(60.0, true));
+  const CommandResult r = run_in(dir, head_on_scene(120.0, true));
   expect_failure_kept(dir, r);
 }
 
+// the same collision at 1 m/s stays far from the cores (peak overlap 19 mm) and completes
 TEST(RunStops, NotForAnOrdinaryCollision) {
   TempDir dir("pancake-instability");
   const CommandResult r = run_in(dir, head_on_scene(1.0, false));
