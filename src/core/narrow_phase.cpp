@@ -346,6 +346,27 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   ContactGeometry g;
   const double reach = r2a + r2b;
   const Vec3 delta = b.centre - a.centre;
+  // The disks' extents along the centre line bound their distance from below (convex sets).
+  // Past reach no single point presses, and past reach plus the face window (half of r2
+  // beyond a rim, core/face_contact.hpp) no face point either: a point that presses is within
+  // reach of the other face's plane and within the window of its axis, so it is nearer than
+  // that to the other core, and so is every point of the core between it and the centre when
+  // it has passed the plane. Most pairs the neighbour list holds are of this kind, and need
+  // no more.
+  const double dn = delta.norm();
+  const Vec3 centre_line = dn > 0.0 ? Vec3(delta / dn) : Vec3::Zero();
+  const double gap = dn > 0.0 ? dn - a.r1 * centre_line.cross(a.axis).norm() - b.r1 * centre_line.cross(b.axis).norm()
+                              : -reach;
+  auto apart = [&] {
+    g.distance = gap;
+    g.single = {a.centre + (0.5 * dn) * centre_line, centre_line, reach - gap};
+    g.normal = centre_line;
+    return g;
+  };
+  if (gap >= reach + 0.5 * std::max(r2a, r2b)) {
+    g.share = g.share_theta = g.share_lambda = 1.0;
+    return apart();
+  }
   const double cos_ab = a.axis.dot(b.axis);
   const double sign_ab = std::copysign(1.0, cos_ab);
   const Vec3 b_axis = sign_ab * b.axis;  // b's axis turned to a's side
@@ -397,6 +418,8 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     g.side_m = mean.dot(delta) < 0.0 ? -1.0 : 1.0;
     g.normal = g.side_m * mean;
   }
+  // past reach, and out of the faces' reach, the single point presses nowhere either
+  if (g.share > 0.0 && !face && gap >= reach) return apart();
   if (g.share > 0.0) {
     const ClosestPoints cp = disk_disk_closest(a, b);
     g.distance = cp.distance;
