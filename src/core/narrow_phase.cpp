@@ -357,15 +357,15 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   const Vec3 centre_line = dn > 0.0 ? Vec3(delta / dn) : Vec3::Zero();
   const double gap = dn > 0.0 ? dn - a.r1 * centre_line.cross(a.axis).norm() - b.r1 * centre_line.cross(b.axis).norm()
                               : -reach;
-  auto apart = [&] {
-    g.distance = gap;
-    g.single = {a.centre + (0.5 * dn) * centre_line, centre_line, reach - gap};
+  auto apart = [&](double lower_bound) {
+    g.distance = lower_bound;
+    g.single = {a.centre + (0.5 * dn) * centre_line, centre_line, reach - lower_bound};
     g.normal = centre_line;
     return g;
   };
   if (gap >= reach + 0.5 * std::max(r2a, r2b)) {
     g.share = g.share_theta = g.share_lambda = 1.0;
-    return apart();
+    return apart(gap);
   }
   const double cos_ab = a.axis.dot(b.axis);
   const double sign_ab = std::copysign(1.0, cos_ab);
@@ -418,8 +418,15 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     g.side_m = mean.dot(delta) < 0.0 ? -1.0 : 1.0;
     g.normal = g.side_m * mean;
   }
-  // past reach, and out of the faces' reach, the single point presses nowhere either
-  if (g.share > 0.0 && !face && gap >= reach) return apart();
+  // Out of the faces' reach, the single point presses nowhere either when the pair is apart
+  // along the centre line or along either axis (on a's axis b's disk spans r1b sin(theta)
+  // either side of its centre's height, a's none): a third of the pairs left in a pile
+  if (g.share > 0.0 && !face) {
+    const double along_a = std::abs(ha) - b.r1 * sin_theta;
+    const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
+    const double bound = std::max(gap, std::max(along_a, along_b));
+    if (bound >= reach) return apart(bound);
+  }
   if (g.share > 0.0) {
     const ClosestPoints cp = disk_disk_closest(a, b);
     g.distance = cp.distance;
