@@ -105,6 +105,11 @@ RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
                     const RimPoint& at_lo, Eigen::Vector2d hi, const RimPoint& at_hi) {
   if (at_hi.slope == 0.0) return at_hi;
   const double tol = 1e-13 / rim.r;  // angle for 1e-13 m along the rim
+  // Newton's error after a step is of the order of the step squared (times the slope's
+  // curvature ratio, ~1 per radian here): after a Newton step under 1e-5 m along the rim the
+  // point is within ~1e-10 m, far below anything a contact feels, and the steps that would
+  // follow only polish round-off
+  const double newton_tol = 1e-5 / rim.r;
   const bool start_lo = -at_lo.slope <= at_hi.slope;
   Eigen::Vector2d x = start_lo ? lo : hi;
   RimPoint at_x = start_lo ? at_lo : at_hi;
@@ -122,7 +127,7 @@ RimPoint refine_rim(const Rim& rim, const CoreDisk& other, Eigen::Vector2d lo,
     }
     x = next;
     at_x = rim_point(rim, x.x(), x.y(), other);
-    if (at_x.slope == 0.0 || last_step < tol) break;
+    if (at_x.slope == 0.0 || last_step < tol || (newton && last_step < newton_tol)) break;
     if (at_x.slope < 0.0) {
       lo = x;
     } else {
