@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -25,6 +26,7 @@
 #include "core/placement.hpp"
 #include "core/state.hpp"
 #include "core/world.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_file.hpp"
 
 namespace pancake {
@@ -351,6 +353,39 @@ void BM_WorldStep_ShortH35(benchmark::State& state) {
 // is the main thread's only)
 BENCHMARK(BM_WorldStep_ShortH35)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStep_ShortH35)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// A whole step of a run's state as its checkpoint holds it (a pile, which no fresh scene
+// has): PANCAKE_BENCH_RUN names the run folder, PANCAKE_BENCH_SCENE its scene; skipped when
+// they are not set. The state evolves over the iterations as a run's would.
+void BM_WorldStep_Checkpoint(benchmark::State& state) {
+  const char* run = std::getenv("PANCAKE_BENCH_RUN");
+  const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
+  if (!run || !scene_file) {
+    state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
+    return;
+  }
+  const Scene scene = load_scene(scene_file);
+  const CheckpointState c = read_checkpoint(run);
+#ifdef _OPENMP
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+#endif
+  World world(scene);
+  world.restore(c.world);
+  std::int64_t floe_steps = 0;
+  for (auto _ : state) {
+    world.step();
+    floe_steps += static_cast<std::int64_t>(world.floes().size());
+  }
+  state.SetItemsProcessed(floe_steps);
+  state.SetLabel("t=" + std::to_string(c.world.time) + " floes=" + std::to_string(world.floes().size()) +
+                 " threads=" + std::to_string(max_threads()));
+#ifdef _OPENMP
+  omp_set_num_threads(threads_before);
+#endif
+}
+BENCHMARK(BM_WorldStep_Checkpoint)->Arg(1)->Iterations(1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pancake

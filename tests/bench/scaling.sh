@@ -48,8 +48,10 @@ scene="$root/scenes/paper/short-H3.5.toml"
 dt="$("$pancake" check "$scene" | awk '/^time step/ {print $3}')"
 
 echo "floes_target,floes,domain_length_m,steps,threads,floe_steps_per_s,marginal_rate,peak_rss_kib,bytes_per_floe,setup_s,wall_s" > "$csv"
-# floes: steps S per size (the long run has 2S)
-for spec in 1000:100 10000:40 100000:10 1000000:3; do
+# floes: steps S per size (the long run has 2S): 4 x 10^6 floe-steps or more for S, so that the
+# extra S steps take seconds and the marginal rate is not the difference of two noisy
+# sub-second wall times
+for spec in 1000:4000 10000:400 100000:40 1000000:8; do
   target="${spec%%:*}"
   s="${spec##*:}"
   ((target <= max_floes)) || continue
