@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene_file.hpp"
+#include "scene/sha256.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -99,7 +100,25 @@ CheckpointState sample_state() {
   s.next_snapshot = std::numeric_limits<double>::infinity();
   s.next_checkpoint = 60.0;
   s.floe_steps = 987654321;
+  s.overrun.floe_steps = 1234;
+  s.overrun.first_time = 17.25;
+  s.overrun.first_floe = 3;
+  s.overrun.deepest = 0.0625;
+  s.overrun.deepest_time = 19.5;
+  s.overrun.deepest_floe = 9;
   return s;
+}
+
+// the bytes of a checkpoint of format `version` with `payload` (the layout of checkpoint.hpp)
+std::string checkpoint_bytes(std::uint32_t version, const std::string& payload) {
+  std::string out = "PANCKPT\n";
+  auto put = [&out](const auto& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(version);
+  put(static_cast<std::uint64_t>(payload.size()));
+  out += payload;
+  const std::string hex = sha256_hex(payload);
+  for (std::size_t i = 0; i < 32; ++i) out += static_cast<char>(std::stoi(hex.substr(2 * i, 2), nullptr, 16));
+  return out;
 }
 
 TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
@@ -146,6 +165,12 @@ TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
   EXPECT_EQ(bits(r.next_snapshot), bits(s.next_snapshot));
   EXPECT_EQ(bits(r.next_checkpoint), bits(s.next_checkpoint));
   EXPECT_EQ(r.floe_steps, s.floe_steps);
+  EXPECT_EQ(r.overrun.floe_steps, s.overrun.floe_steps);
+  EXPECT_EQ(bits(r.overrun.first_time), bits(s.overrun.first_time));
+  EXPECT_EQ(r.overrun.first_floe, s.overrun.first_floe);
+  EXPECT_EQ(bits(r.overrun.deepest), bits(s.overrun.deepest));
+  EXPECT_EQ(bits(r.overrun.deepest_time), bits(s.overrun.deepest_time));
+  EXPECT_EQ(r.overrun.deepest_floe, s.overrun.deepest_floe);
   // and encoding is a function of the state
   EXPECT_EQ(encode_checkpoint(r), encode_checkpoint(s));
 }
@@ -204,6 +229,27 @@ TEST(Checkpoint, ForeignFilesAndOtherVersionsAreRefused) {
   EXPECT_TRUE(contains(refusal(other), "version"));
   std::string longer = encode_checkpoint(sample_state()) + "x";
   EXPECT_FALSE(refusal(longer).empty());
+}
+
+// Version 4 had everything but the barrier overrun tally (u64, f64, u32, f64, f64, u32 at
+// the payload's end): it is read, with an empty tally; version 3 is refused
+TEST(Checkpoint, Version4IsReadWithAnEmptyTally) {
+  const CheckpointState s = sample_state();
+  const std::string v5 = encode_checkpoint(s);
+  const std::size_t header = 8 + 4 + 8, tally = 8 + 8 + 4 + 8 + 8 + 4;
+  const std::string payload = v5.substr(header, v5.size() - header - 32 - tally);
+  const CheckpointState r = decode_checkpoint(checkpoint_bytes(4, payload), "v4");
+  EXPECT_EQ(r.floe_steps, s.floe_steps);
+  EXPECT_EQ(r.profile_text, s.profile_text);
+  expect_same(r.world.floes, s.world.floes);
+  EXPECT_EQ(r.overrun.floe_steps, 0u);
+  EXPECT_EQ(r.overrun.first_time, -1.0);
+  EXPECT_EQ(r.overrun.deepest, 0.0);
+  // the same payload as version 5 ends early, and as version 3 is another format
+  EXPECT_THROW(decode_checkpoint(checkpoint_bytes(5, payload), "v5"), InputError);
+  EXPECT_TRUE(contains(refusal(checkpoint_bytes(3, payload)), "version"));
+  // the helper writes what encode_checkpoint writes
+  EXPECT_EQ(checkpoint_bytes(5, v5.substr(header, v5.size() - header - 32)), v5);
 }
 
 TEST(Checkpoint, ReadingAMissingOrCorruptFileIsAnInputError) {
