@@ -319,8 +319,25 @@ void BM_Drag(benchmark::State& state) {
 }
 BENCHMARK(BM_Drag)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-// a whole step of the shortened paper scene (every effect on) on range(0) threads;
-// items = floe-steps
+// Steps `world` once per iteration on range(0) threads; items = floe-steps
+void step_world(benchmark::State& state, World& world, const std::string& label) {
+#ifdef _OPENMP
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+#endif
+  std::int64_t floe_steps = 0;
+  for (auto _ : state) {
+    world.step();
+    floe_steps += static_cast<std::int64_t>(world.floes().size());
+  }
+  state.SetItemsProcessed(floe_steps);
+  state.SetLabel(label + "floes=" + std::to_string(world.floes().size()) + " threads=" + std::to_string(max_threads()));
+#ifdef _OPENMP
+  omp_set_num_threads(threads_before);
+#endif
+}
+
+// a whole step of the shortened paper scene (every effect on)
 void BM_WorldStep_ShortH35(benchmark::State& state) {
   // the scene beside this source file (tests/bench/ -> the root), else from the working folder
   std::filesystem::path file =
@@ -331,23 +348,9 @@ void BM_WorldStep_ShortH35(benchmark::State& state) {
     return;
   }
   const Scene scene = load_scene(file);
-#ifdef _OPENMP
-  const int threads_before = omp_get_max_threads();
-  omp_set_num_threads(static_cast<int>(state.range(0)));
-#endif
   World world(scene);
   for (int i = 0; i < 20; ++i) world.step();  // past the first step's allocations
-  std::int64_t floe_steps = 0;
-  for (auto _ : state) {
-    world.step();
-    floe_steps += static_cast<std::int64_t>(world.floes().size());
-  }
-  state.SetItemsProcessed(floe_steps);
-  state.SetLabel("floes=" + std::to_string(world.floes().size()) +
-                 " threads=" + std::to_string(max_threads()));
-#ifdef _OPENMP
-  omp_set_num_threads(threads_before);
-#endif
+  step_world(state, world, "");
 }
 // one thread: items/s from the process's CPU time; two: from wall time (the CPU time counted
 // is the main thread's only)
@@ -366,23 +369,9 @@ void BM_WorldStep_Checkpoint(benchmark::State& state) {
   }
   const Scene scene = load_scene(scene_file);
   const CheckpointState c = read_checkpoint(run);
-#ifdef _OPENMP
-  const int threads_before = omp_get_max_threads();
-  omp_set_num_threads(static_cast<int>(state.range(0)));
-#endif
   World world(scene);
   world.restore(c.world);
-  std::int64_t floe_steps = 0;
-  for (auto _ : state) {
-    world.step();
-    floe_steps += static_cast<std::int64_t>(world.floes().size());
-  }
-  state.SetItemsProcessed(floe_steps);
-  state.SetLabel("t=" + std::to_string(c.world.time) + " floes=" + std::to_string(world.floes().size()) +
-                 " threads=" + std::to_string(max_threads()));
-#ifdef _OPENMP
-  omp_set_num_threads(threads_before);
-#endif
+  step_world(state, world, "t=" + std::to_string(c.world.time) + " ");
 }
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(1)->Iterations(1500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Unit(benchmark::kMillisecond);
