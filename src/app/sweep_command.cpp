@@ -1,9 +1,12 @@
-// pancake sweep: one run per value of a key, several at a time, each in its own subfolder.
+// pancake sweep: one run per value of a key, several at a time, each in its own subfolder;
+// --resume continues an interrupted sweep (completed runs kept, checkpointed runs resumed).
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -13,6 +16,7 @@
 
 #include "app/commands.hpp"
 #include "core/errors.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_file.hpp"
 
 namespace pancake::app {
@@ -27,6 +31,7 @@ struct SweepOptions {
   int jobs = 0;
   int threads = 1;
   bool force = false;
+  bool resume = false;
 };
 
 struct Variant {
@@ -42,14 +47,39 @@ std::string self_path() {
   return p.string();
 }
 
-pid_t start_run(const std::string& exe, const SweepOptions& o, const std::string& key, const Variant& v) {
+// what --resume does with a variant, from what its folder holds
+enum class Plan { start, resume, completed, failed, stuck };
+
+// run.json's status ("" when there is none or it cannot be read)
+std::string run_status(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "run.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"status\": \"";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return "";
+  const std::size_t end = text.find('"', at + key.size());
+  return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
+}
+
+Plan plan_for(const Variant& v) {
+  std::error_code ec;
+  if (!std::filesystem::exists(v.dir, ec) || std::filesystem::is_empty(v.dir, ec)) return Plan::start;
+  const std::string status = run_status(v.dir);
+  if (status == "completed") return Plan::completed;
+  if (status.rfind("failed", 0) == 0) return Plan::failed;
+  if (std::filesystem::exists(checkpoint_file(v.dir), ec)) return Plan::resume;
+  return Plan::stuck;
+}
+
+pid_t start_run(const std::string& exe, const SweepOptions& o, const std::string& key, const Variant& v, bool resume) {
   std::vector<std::string> args = {exe, "run", o.scene, "-o", v.dir.string(), "--set", key + "=" + v.value,
                                    "--threads", std::to_string(o.threads), "--quiet"};
   for (const std::string& set : o.sets) {
     args.push_back("--set");
     args.push_back(set);
   }
-  if (o.force) args.push_back("--force");
+  if (resume) args.push_back("--resume");
+  else if (o.force) args.push_back("--force");
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("sweep: fork failed");
   if (pid == 0) {
@@ -77,7 +107,12 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)")->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
       ->check(CLI::PositiveNumber);
-  sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
+  auto* force = sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
+  sub->add_flag("--resume", opt->resume,
+                "continue an interrupted sweep: runs that completed are kept, runs with a checkpoint are resumed "
+                "(run --resume), runs not started yet start; a failed run, or one stopped before its first "
+                "checkpoint, is reported and left as it is (start it over with --force)")
+      ->excludes(force);
   return [opt] {
     const auto eq = opt->vary.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 >= opt->vary.size())
@@ -112,11 +147,41 @@ CommandAction add_sweep_command(CLI::App& cli) {
                    rc == 0 ? "done" : "FAILED", rc, v->dir.c_str());
       if (rc != 0) ++failed;
     };
-    while (next < variants.size() || !running.empty()) {
-      if (next < variants.size() && static_cast<int>(running.size()) < jobs) {
-        const Variant& v = variants[next++];
-        std::fprintf(stderr, "sweep: starting %s=%s\n", key.c_str(), v.value.c_str());
-        running[start_run(exe, *opt, key, v)] = &v;
+    // with --resume, what each variant's folder holds decides what it needs
+    std::vector<const Variant*> to_run;
+    std::vector<bool> resumes;
+    for (const Variant& v : variants) {
+      const Plan plan = opt->resume ? plan_for(v) : Plan::start;
+      const char* name = v.value.c_str();
+      switch (plan) {
+        case Plan::completed:
+          std::fprintf(stderr, "sweep: %s=%s already completed, kept -> %s\n", key.c_str(), name, v.dir.c_str());
+          break;
+        case Plan::failed:
+          std::fprintf(stderr, "sweep: %s=%s had failed (%s), left as it is; start it over with --force -> %s\n",
+                       key.c_str(), name, run_status(v.dir).c_str(), v.dir.c_str());
+          ++failed;
+          break;
+        case Plan::stuck:
+          std::fprintf(stderr,
+                       "sweep: %s=%s has output but no checkpoint to resume from, left as it is; start it over "
+                       "with --force -> %s\n",
+                       key.c_str(), name, v.dir.c_str());
+          ++failed;
+          break;
+        case Plan::start:
+        case Plan::resume:
+          to_run.push_back(&v);
+          resumes.push_back(plan == Plan::resume);
+          break;
+      }
+    }
+    while (next < to_run.size() || !running.empty()) {
+      if (next < to_run.size() && static_cast<int>(running.size()) < jobs) {
+        const Variant& v = *to_run[next];
+        const bool resume = resumes[next++];
+        std::fprintf(stderr, "sweep: %s %s=%s\n", resume ? "resuming" : "starting", key.c_str(), v.value.c_str());
+        running[start_run(exe, *opt, key, v, resume)] = &v;
       } else {
         wait_one();
       }

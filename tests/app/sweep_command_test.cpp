@@ -36,6 +36,42 @@ TEST(SweepCommand, RunsEveryValueInItsOwnFolder) {
             read_file(dir / "s" / "contact.restitution=0.75" / "series.csv"));
 }
 
+// --resume after an interrupted sweep: a completed run is kept as it is, one that stopped
+// with a checkpoint (its run.json still says "running", as a killed run's does) is resumed
+// and ends with the same bytes, one not started yet starts, one with output but no checkpoint
+// is left alone and reported
+TEST(SweepCommand, ResumeContinuesAnInterruptedSweep) {
+  TempDir dir("pancake-sweep-resume");
+  const std::string common = "sweep " + shell_quote(test_scene("two_floes.toml")) +
+                             " --set output.checkpoint_interval=0.05 -j 2 -o " + shell_quote(dir / "s");
+  ASSERT_EQ(run_pancake(common + " --vary contact.restitution=0.25,0.5").exit_code, 0);
+  const fs::path done = dir / "s" / "contact.restitution=0.25", killed = dir / "s" / "contact.restitution=0.5";
+  const std::string done_json = read_file(done / "run.json"), killed_series = read_file(killed / "series.csv");
+  std::string json = read_file(killed / "run.json");
+  const std::string completed = "\"status\": \"completed\"";
+  ASSERT_TRUE(contains(json, completed));
+  json.replace(json.find(completed), completed.size(), "\"status\": \"running\"");
+  pancake::testing::write_file(killed / "run.json", json);
+  // a folder with output and no checkpoint
+  const fs::path stuck = dir / "s" / "contact.restitution=0.9";
+  pancake::testing::write_file(stuck / "series.csv", "t\n");
+
+  const auto r = run_pancake(common + " --resume --vary contact.restitution=0.25,0.5,0.75,0.9");
+  EXPECT_NE(r.exit_code, 0) << r.output;  // the stuck one is not completed
+  EXPECT_TRUE(contains(r.output, "contact.restitution=0.25 already completed")) << r.output;
+  EXPECT_TRUE(contains(r.output, "resuming contact.restitution=0.5")) << r.output;
+  EXPECT_TRUE(contains(r.output, "starting contact.restitution=0.75")) << r.output;
+  EXPECT_TRUE(contains(r.output, "contact.restitution=0.9 has output but no checkpoint")) << r.output;
+  EXPECT_TRUE(contains(r.output, "3 of 4 runs completed")) << r.output;
+  EXPECT_EQ(read_file(done / "run.json"), done_json);
+  EXPECT_TRUE(contains(read_file(killed / "run.json"), completed));
+  EXPECT_EQ(read_file(killed / "series.csv"), killed_series);
+  EXPECT_TRUE(contains(read_file(dir / "s" / "contact.restitution=0.75" / "run.json"), completed));
+  EXPECT_EQ(read_file(stuck / "series.csv"), "t\n");
+  // --resume and --force together are refused
+  EXPECT_EQ(run_pancake(common + " --resume --force --vary contact.restitution=0.25").exit_code, 2);
+}
+
 TEST(SweepCommand, AnInvalidValueIsRefusedBeforeAnythingRuns) {
   TempDir dir("pancake-sweep-bad");
   const auto r = run_pancake("sweep " + shell_quote(test_scene("two_floes.toml")) +
