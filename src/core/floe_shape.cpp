@@ -37,7 +37,9 @@ FloeShape make_floe_shape(double diameter, double thickness, double density) {
 
   const double izz = density * (rho2_cyl + rho2_rim);
   const double ixx = 0.5 * izz + density * (z2_cyl + z2_rim);  // axisymmetry: int y^2 = int rho^2 / 2
-  s.inertia = Vec3(ixx, ixx, izz);
+  // a sphere (r1 = 0) is isotropic: the same moment about every axis, to the bit, so that
+  // the integration can tell (MassModel::isotropic)
+  s.inertia = r1 > 0.0 ? Vec3(ixx, ixx, izz) : Vec3(izz, izz, izz);
 
   s.face_area = pi * (r1 + r2) * (r1 + r2);
   s.waterline_area = s.face_area;

@@ -43,6 +43,16 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   const double inv_m = 1.0 / mass.translational_mass;
   const Vec3 inverse_inertia = mass.inertia.cwiseInverse();
   const std::size_t n = floes.size();
+  if (mass.isotropic()) {
+    const double h_inv_i = h / mass.inertia.z();
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (floes.fixed[i]) continue;
+      floes.velocity[i] += (h * inv_m) * floes.force[i];
+      floes.angular_velocity[i] += h_inv_i * floes.torque[i];
+    }
+    return;
+  }
   // each floe on its own: any thread count gives the same bits
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
@@ -68,6 +78,18 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 
 void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
+  if (mass.isotropic()) {
+    // the angular velocity stays as it is; the orientation turns about it: the Cayley step
+    // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (floes.fixed[i]) continue;
+      floes.position[i] += dt * floes.velocity[i];
+      Quat& q = floes.orientation[i];
+      q = (cayley_step(dt * floes.angular_velocity[i]) * q).normalized();
+    }
+    return;
+  }
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes.fixed[i]) continue;

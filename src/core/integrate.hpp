@@ -19,6 +19,11 @@ struct MassModel {
   double mass = 0.0;               // kg, true mass (gravity acts on it)
   double translational_mass = 0.0; // kg, mass in the translational equations (with added mass)
   Vec3 inertia{0, 0, 0};           // kg m^2, principal, body frame (Ixx = Iyy)
+
+  // the same moment about every axis (a sphere): then Euler's gyroscopic term vanishes, the
+  // angular velocity needs no body frame and is constant between kicks, and every scheme
+  // reduces to w += h T / I
+  bool isotropic() const { return inertia.x() == inertia.z() && inertia.y() == inertia.z(); }
 };
 
 // v += h F / m and the rotational kick of the scheme; fixed floes stay still

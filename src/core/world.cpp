@@ -221,6 +221,8 @@ void World::predict_velocities() {
   predicted_angular_velocity_.resize(n);
   const double h = 0.5 * dt_.chosen;
   const double inv_m = 1.0 / mass_.translational_mass;
+  const bool isotropic = mass_.isotropic();
+  const double h_inv_i = h / mass_.inertia.z();
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
     if (floes_.fixed[i]) {
@@ -229,6 +231,10 @@ void World::predict_velocities() {
       continue;
     }
     predicted_velocity_[i] = floes_.velocity[i] + (h * inv_m) * floes_.force[i];
+    if (isotropic) {
+      predicted_angular_velocity_[i] = floes_.angular_velocity[i] + h_inv_i * floes_.torque[i];
+      continue;
+    }
     const Quat& q = floes_.orientation[i];
     const Vec3 w = q.conjugate() * floes_.angular_velocity[i];
     const Vec3 t = q.conjugate() * floes_.torque[i];
@@ -265,11 +271,15 @@ void World::apply_effects() {
 
 double World::kinetic_energy() const {
   double e = 0.0;
+  const bool isotropic = mass_.isotropic();
   for (std::size_t i = 0; i < floes_.size(); ++i) {
     if (floes_.fixed[i]) continue;
-    const Vec3 w_body = floes_.orientation[i].conjugate() * floes_.angular_velocity[i];
-    e += 0.5 * mass_.translational_mass * floes_.velocity[i].squaredNorm() +
-         0.5 * w_body.dot(mass_.inertia.cwiseProduct(w_body));
+    const Vec3& w = floes_.angular_velocity[i];
+    const double rotation = isotropic ? mass_.inertia.z() * w.squaredNorm() : [&] {
+      const Vec3 w_body = floes_.orientation[i].conjugate() * w;
+      return w_body.dot(mass_.inertia.cwiseProduct(w_body));
+    }();
+    e += 0.5 * mass_.translational_mass * floes_.velocity[i].squaredNorm() + 0.5 * rotation;
   }
   return e;
 }
