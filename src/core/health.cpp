@@ -36,9 +36,15 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
   p.step = world.steps();
   p.time = world.time();
 
-  // a NaN or an infinity anywhere in the state
+  // a NaN or an infinity anywhere in the state. A sum of the state's numbers is finite when
+  // they all are (a NaN or an infinity carries into it; finite numbers near 1e307, which
+  // could overflow it, are no state either): one sum per floe, and the floe that has one is
+  // looked for only then
   const FloeArrays& f = world.floes();
-  for (std::size_t i = 0; i < f.size(); ++i) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    sum += f.position[i].sum() + f.velocity[i].sum() + f.angular_velocity[i].sum() + f.orientation[i].coeffs().sum();
+  for (std::size_t i = 0; !std::isfinite(sum) && i < f.size(); ++i) {
     if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
         f.orientation[i].coeffs().allFinite())
       continue;
