@@ -16,6 +16,23 @@ std::string format_duration(double s) {
   return buf;
 }
 
+void RateWindow::add(double wall, double sim) {
+  // the newest sample moves on until it is window/30 past the one before it
+  if (samples_.size() >= 2 && wall - samples_[samples_.size() - 2].first < window_ / 30.0)
+    samples_.back() = {wall, sim};
+  else
+    samples_.push_back({wall, sim});
+  // keep the newest sample that is at least a window old, and everything after it
+  while (samples_.size() > 2 && wall - samples_[1].first >= window_) samples_.pop_front();
+}
+
+double RateWindow::rate() const {
+  if (samples_.size() < 2) return 0.0;
+  const auto& [w0, s0] = samples_.front();
+  const auto& [w1, s1] = samples_.back();
+  return w1 > w0 ? (s1 - s0) / (w1 - w0) : 0.0;
+}
+
 Progress::Progress(double total_sim_time, bool quiet)
     : total_(total_sim_time), quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
@@ -24,12 +41,16 @@ Progress::Progress(double total_sim_time, bool quiet)
 void Progress::update(double sim_time, std::size_t floes) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (start_sim_ < 0) start_sim_ = sim_time;
+  if (start_sim_ < 0) {
+    start_sim_ = sim_time;
+    recent_.add(0.0, sim_time);
+  }
   const double since_draw = std::chrono::duration<double>(now - last_draw_).count();
   if (since_draw < (tty_ ? 0.25 : 10.0)) return;
   last_draw_ = now;
   const double wall = std::chrono::duration<double>(now - start_).count();
-  const double rate = wall > 0 ? (sim_time - start_sim_) / wall : 0.0;  // simulated s per wall s
+  recent_.add(wall, sim_time);
+  const double rate = recent_.rate();  // simulated s per wall s, over the last ten minutes
   const double eta = rate > 0 ? (total_ - sim_time) / rate : NAN;
   const double frac = total_ > 0 ? std::min(1.0, sim_time / total_) : 1.0;
   if (tty_) {
