@@ -3,7 +3,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -32,6 +36,7 @@ struct SweepOptions {
   int threads = 1;
   bool force = false;
   bool resume = false;
+  double status_every = 60.0;  // s between status lines (0: none)
 };
 
 struct Variant {
@@ -59,6 +64,15 @@ std::string run_status(const std::filesystem::path& dir) {
   if (at == std::string::npos) return "";
   const std::size_t end = text.find('"', at + key.size());
   return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
+}
+
+// a number of run.json ("key": value), NaN when missing
+double run_number(const std::filesystem::path& dir, const std::string& name) {
+  std::ifstream in(dir / "run.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"" + name + "\":";
+  const std::size_t at = text.find(key);
+  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size(), nullptr);
 }
 
 Plan plan_for(const Variant& v) {
@@ -108,6 +122,10 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
       ->check(CLI::PositiveNumber);
   auto* force = sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
+  sub->add_option("--status-every", opt->status_every,
+                  "seconds between status lines with each running run's simulated time, as of its last "
+                  "checkpoint (0: none; default 60)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--resume", opt->resume,
                 "continue an interrupted sweep: runs that completed are kept, runs with a checkpoint are resumed "
                 "(run --resume), runs not started yet start; a failed run, or one stopped before its first "
@@ -136,9 +154,33 @@ CommandAction add_sweep_command(CLI::App& cli) {
     const int jobs = opt->jobs > 0 ? opt->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::map<pid_t, const Variant*> running;
     std::size_t next = 0, failed = 0;
+    // what each running run has simulated, from its run.json (written at each checkpoint)
+    auto print_status = [&] {
+      std::string line = "sweep: running";
+      char part[160];
+      std::vector<const Variant*> now;  // in the order of --vary (the variants' order in memory)
+      for (const auto& [pid, v] : running) now.push_back(v);
+      std::sort(now.begin(), now.end());
+      for (const Variant* v : now) {
+        std::snprintf(part, sizeof part, " %s=%s t = %.0f/%.0f s;", key.c_str(), v->value.c_str(),
+                      run_number(v->dir, "sim_time"), run_number(v->dir, "duration"));
+        line += part;
+      }
+      line.back() = '\n';
+      std::fputs(line.c_str(), stderr);
+    };
+    auto last_status = std::chrono::steady_clock::now();
     auto wait_one = [&] {
       int status = 0;
-      const pid_t pid = ::wait(&status);
+      pid_t pid = 0;
+      while ((pid = ::waitpid(-1, &status, WNOHANG)) == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        const auto now = std::chrono::steady_clock::now();
+        if (opt->status_every > 0 && std::chrono::duration<double>(now - last_status).count() >= opt->status_every) {
+          print_status();
+          last_status = now;
+        }
+      }
       if (pid < 0) return;
       const Variant* v = running[pid];
       running.erase(pid);

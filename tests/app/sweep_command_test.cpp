@@ -72,6 +72,18 @@ TEST(SweepCommand, ResumeContinuesAnInterruptedSweep) {
   EXPECT_EQ(run_pancake(common + " --resume --force --vary contact.restitution=0.25").exit_code, 2);
 }
 
+// a long sweep says how far each run has got, from its run.json (written at each checkpoint)
+TEST(SweepCommand, PrintsTheRunsSimulatedTimeAsItGoes) {
+  TempDir dir("pancake-sweep-status");
+  const std::string scene = std::string(PANCAKE_SCENES) + "/paper/short-H3.5.toml";
+  // 8 s of the shortened paper scene take seconds of wall time; a status line every 0.5 s
+  const auto r = run_pancake("sweep " + shell_quote(scene) + " --vary waves.height=3,4 -j 2 --status-every 0.5" +
+                             " --set run.duration=8 --set output.checkpoint_interval=1 -o " + shell_quote(dir / "s"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sweep: running waves.height=3 t = ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "/8 s")) << r.output;
+}
+
 TEST(SweepCommand, AnInvalidValueIsRefusedBeforeAnythingRuns) {
   TempDir dir("pancake-sweep-bad");
   const auto r = run_pancake("sweep " + shell_quote(test_scene("two_floes.toml")) +
