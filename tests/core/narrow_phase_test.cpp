@@ -480,7 +480,7 @@ TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
   // point of either floe (brute force)
   const FaceQuadrature& q = face_quadrature();
   std::mt19937_64 rng(99);
-  int faces = 0, singles = 0, apart = 0;
+  int faces = 0, singles = 0, apart = 0, near_parallel_apart = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const CoreDisk a = random_disk(rng, 0, nullptr);
     const CoreDisk b = random_disk(rng, trial % 4, &a);
@@ -504,23 +504,43 @@ TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
     if (g.share > 0.0) {
       EXPECT_GE(g.distance, reach);
     }
+    auto frame = [](const CoreDisk& d, Vec3& e1, Vec3& e2) {
+      e1 = d.axis.unitOrthogonal();
+      e2 = d.axis.cross(e1);
+    };
+    Vec3 a1, a2, b1, b2;
+    frame(a, a1, a2);
+    frame(b, b1, b2);
     if (g.share < 1.0) {
-      auto frame = [](const CoreDisk& d, Vec3& e1, Vec3& e2) {
-        e1 = d.axis.unitOrthogonal();
-        e2 = d.axis.cross(e1);
-      };
-      Vec3 a1, a2, b1, b2;
-      frame(a, a1, a2);
-      frame(b, b1, b2);
       for (int i = 0; i < FaceQuadrature::count; ++i) {
         EXPECT_GE(distance_to_disk(a.centre + a.r1 * (q.x[i] * a1 + q.y[i] * a2), b), reach) << trial;
         EXPECT_GE(distance_to_disk(b.centre + b.r1 * (q.x[i] * b1 + q.y[i] * b2), a), reach) << trial;
       }
     }
+    // whatever the share, no face point of a pair near enough to parallel for the manifold
+    // would press in the manifold's own terms: within reach of the other face's plane (or past
+    // it) and within its window, half of r2 past its rim (core/face_contact.hpp). This covers
+    // the pairs the narrow phase finds apart before it works out their share
+    if (std::abs(a.axis.dot(b.axis)) <= parallel_cos) continue;
+    ++near_parallel_apart;
+    const double window = 0.5 * std::max(r2a, r2b);
+    auto presses = [&](const Vec3& p, const CoreDisk& under, double side) {
+      const Vec3 v = p - under.centre;
+      const double h = side * v.dot(under.axis);
+      const double rho = (v - v.dot(under.axis) * under.axis).norm();
+      return h < reach && rho < under.r1 + window;
+    };
+    const double side_a = std::copysign(1.0, (a.centre - b.centre).dot(b.axis));
+    const double side_b = std::copysign(1.0, (b.centre - a.centre).dot(a.axis));
+    for (int i = 0; i < FaceQuadrature::count; ++i) {
+      EXPECT_FALSE(presses(a.centre + a.r1 * (q.x[i] * a1 + q.y[i] * a2), b, side_a)) << trial;
+      EXPECT_FALSE(presses(b.centre + b.r1 * (q.x[i] * b1 + q.y[i] * b2), a, side_b)) << trial;
+    }
   }
   EXPECT_GT(faces, 50);
   EXPECT_GT(singles, 50);
   EXPECT_GT(apart, 50);
+  EXPECT_GT(near_parallel_apart, 50);
 }
 
 // ---- floe_barrier_contact ----
