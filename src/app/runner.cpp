@@ -84,12 +84,7 @@ std::string overrun_summary(const World& world, const BarrierOverrun& o) {
 // wall_seconds of the run.json a killed run left (0 when it cannot be read): the wall time
 // spent up to its last checkpoint, near enough
 double previous_wall_seconds(const std::filesystem::path& run_dir) {
-  std::ifstream in(run_dir / "run.json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "\"wall_seconds\":";
-  const std::size_t at = text.find(key);
-  if (at == std::string::npos) return 0.0;
-  const double w = std::strtod(text.c_str() + at + key.size(), nullptr);
+  const double w = read_run_json_number(run_dir, "wall_seconds");
   return std::isfinite(w) && w > 0.0 ? w : 0.0;
 }
 

@@ -21,6 +21,7 @@
 #include "app/commands.hpp"
 #include "core/errors.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_info.hpp"
 #include "scene/scene_file.hpp"
 
 namespace pancake::app {
@@ -55,30 +56,10 @@ std::string self_path() {
 // what --resume does with a variant, from what its folder holds
 enum class Plan { start, resume, completed, failed, stuck };
 
-// run.json's status ("" when there is none or it cannot be read)
-std::string run_status(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "run.json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "\"status\": \"";
-  const std::size_t at = text.find(key);
-  if (at == std::string::npos) return "";
-  const std::size_t end = text.find('"', at + key.size());
-  return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
-}
-
-// a number of run.json ("key": value), NaN when missing
-double run_number(const std::filesystem::path& dir, const std::string& name) {
-  std::ifstream in(dir / "run.json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "\"" + name + "\":";
-  const std::size_t at = text.find(key);
-  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size(), nullptr);
-}
-
 Plan plan_for(const Variant& v) {
   std::error_code ec;
   if (!std::filesystem::exists(v.dir, ec) || std::filesystem::is_empty(v.dir, ec)) return Plan::start;
-  const std::string status = run_status(v.dir);
+  const std::string status = read_run_json_status(v.dir);
   if (status == "completed") return Plan::completed;
   if (status.rfind("failed", 0) == 0) return Plan::failed;
   if (std::filesystem::exists(checkpoint_file(v.dir), ec)) return Plan::resume;
@@ -163,7 +144,7 @@ CommandAction add_sweep_command(CLI::App& cli) {
       std::sort(now.begin(), now.end());
       for (const Variant* v : now) {
         std::snprintf(part, sizeof part, " %s=%s t = %.0f/%.0f s;", key.c_str(), v->value.c_str(),
-                      run_number(v->dir, "sim_time"), run_number(v->dir, "duration"));
+                      read_run_json_number(v->dir, "sim_time"), read_run_json_number(v->dir, "duration"));
         line += part;
       }
       line.back() = '\n';
@@ -201,7 +182,7 @@ CommandAction add_sweep_command(CLI::App& cli) {
           break;
         case Plan::failed:
           std::fprintf(stderr, "sweep: %s=%s had failed (%s), left as it is; start it over with --force -> %s\n",
-                       key.c_str(), name, run_status(v.dir).c_str(), v.dir.c_str());
+                       key.c_str(), name, read_run_json_status(v.dir).c_str(), v.dir.c_str());
           ++failed;
           break;
         case Plan::stuck:

@@ -1,6 +1,10 @@
 #include "io/run_info.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "io/atomic_file.hpp"
 #include "io/json.hpp"
@@ -84,6 +88,31 @@ std::string run_json(const World& world, const RunInfo& info) {
   j.field("status", info.status);
   j.end_object();
   return j.str();
+}
+
+namespace {
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+double read_run_json_number(const std::filesystem::path& run_dir, const std::string& key) {
+  const std::string text = read_text(run_dir / "run.json");
+  const std::string quoted = "\"" + key + "\":";
+  const std::size_t at = text.find(quoted);
+  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + quoted.size(), nullptr);
+}
+
+std::string read_run_json_status(const std::filesystem::path& run_dir) {
+  const std::string text = read_text(run_dir / "run.json");
+  const std::string quoted = "\"status\": \"";
+  const std::size_t at = text.find(quoted);
+  if (at == std::string::npos) return "";
+  const std::size_t end = text.find('"', at + quoted.size());
+  return end == std::string::npos ? "" : text.substr(at + quoted.size(), end - at - quoted.size());
 }
 
 void write_run_json(const std::filesystem::path& run_dir, const World& world, const RunInfo& info) {

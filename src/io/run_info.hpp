@@ -34,4 +34,9 @@ struct RunInfo {
 std::string run_json(const World& world, const RunInfo& info);
 void write_run_json(const std::filesystem::path& run_dir, const World& world, const RunInfo& info);
 
+// Reading back a run folder's run.json (as this program writes it): a top-level number (NaN
+// when missing or unreadable) and the status ("" when missing)
+double read_run_json_number(const std::filesystem::path& run_dir, const std::string& key);
+std::string read_run_json_status(const std::filesystem::path& run_dir);
+
 }  // namespace pancake
