@@ -80,13 +80,19 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
   const std::size_t n = floes.size();
   if (mass.isotropic()) {
     // the angular velocity stays as it is; the orientation turns about it: the Cayley step
-    // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q)
+    // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q). The Cayley
+    // quaternion (1 - a², 2a)/(1 + a²) is a unit one, so its scale can go with the product's
+    // normalisation: one square root and one division per floe instead of three divisions
+    // (the divisions were most of a sphere's step)
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
     for (std::size_t i = 0; i < n; ++i) {
       if (floes.fixed[i]) continue;
       floes.position[i] += dt * floes.velocity[i];
+      const Vec3 a = (0.25 * dt) * floes.angular_velocity[i];
+      const Quat turn(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
       Quat& q = floes.orientation[i];
-      q = (cayley_step(dt * floes.angular_velocity[i]) * q).normalized();
+      q = turn * q;
+      q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());
     }
     return;
   }

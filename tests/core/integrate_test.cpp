@@ -123,5 +123,26 @@ TEST(Cayley, KeepsUnitNormAndTurnsByTheRotationAngle) {
   EXPECT_NEAR(c.angularDistance(Quat::Identity()), 4 * std::atan(rot.norm() / 4), 1e-15);
 }
 
+TEST(SphereRotation, AFreeSphereTurnsAboutItsSpinByTheCayleyAngleEachStep) {
+  // a sphere (isotropic inertia) takes the world-frame path of kick and drift: with no torque
+  // its angular velocity must stay exactly as it is, and each drift turns the orientation
+  // about that fixed axis by the Cayley angle 4 atan(|w| dt / 4); n turns about one axis add
+  const FloeShape s = make_floe_shape(0.0, 0.167, 900.0);
+  const MassModel m{s.mass, s.mass, s.inertia};
+  ASSERT_TRUE(m.isotropic());
+  const Vec3 w(3.0, -1.5, 7.0);
+  const Quat q0 = Quat(Eigen::AngleAxisd(0.7, Vec3(1.0, 2.0, -0.5).normalized()));
+  FloeArrays f = one_floe(q0, w);
+  const double dt = 1e-3;
+  const int n = 5000;
+  for (int k = 0; k < n; ++k) free_step(f, m, RotationScheme::walton_braun, dt);
+  EXPECT_EQ(f.angular_velocity[0], w);
+  const double angle = n * 4.0 * std::atan(w.norm() * dt / 4.0);
+  const Quat expected = Quat(Eigen::AngleAxisd(angle, w.normalized())) * q0;
+  // each step rounds at 1e-16; 5000 of them, a random walk well under 1e-12
+  EXPECT_LT(f.orientation[0].angularDistance(expected), 1e-12);
+  EXPECT_NEAR(f.orientation[0].norm(), 1.0, 1e-15);
+}
+
 }  // namespace
 }  // namespace pancake
