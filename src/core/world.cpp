@@ -133,14 +133,17 @@ World::World(const Scene& scene)
   }
   // the water's effects feel gravity's g (or the standard one when the scene has none)
   const double g = scene.gravity ? scene.gravity->g : 9.81;
-  Wave wave;
+  Wave& wave = wave_;
   wave.g = g;
   if (scene.waves) {
     wave.height = scene.waves->height;
     wave.length = scene.waves->length;
   }
   if (scene.gravity) effects_.push_back(std::make_unique<Gravity>(scene.gravity->g));
-  if (scene.water) effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave, g));
+  if (scene.water) {
+    buoyancy_index_ = effects_.size();
+    effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave, g));
+  }
   if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave));
   if (scene.inflow) {
     const double h_eq = scene.water ? equilibrium_height(shape_, scene.water->density) : 0.0;
@@ -260,12 +263,24 @@ void World::apply_effects() {
   if (effects_.empty()) return;
   covered_.assign(floes_.size(), 0);
   if (contacts_) contacts_->mark_covered(covered_);
-  const EffectContext ctx{time_ + dt_.chosen, dt_.chosen, &mass_, &predicted_velocity_,
-                          &predicted_angular_velocity_, &covered_};
+  const double t = time_ + dt_.chosen;
+  // buoyancy and drag both want the wave at each floe's x: one sine and cosine per floe, not
+  // two (its time counts with the first effect, buoyancy)
+  double sampling = 0.0;
+  if (scene_.water) {
+    const auto t0 = Clock::now();
+    const std::size_t n = floes_.size();
+    surface_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
+    for (std::size_t i = 0; i < n; ++i) surface_[i] = wave_.sample(floes_.position[i].x(), t);
+    sampling = seconds_since(t0);
+  }
+  const EffectContext ctx{t, dt_.chosen, &mass_, &predicted_velocity_, &predicted_angular_velocity_,
+                          &covered_, scene_.water ? &surface_ : nullptr};
   for (std::size_t e = 0; e < effects_.size(); ++e) {
     const auto t0 = Clock::now();
     effects_[e]->apply(ctx, floes_);
-    times_.effects[e].second += seconds_since(t0);
+    times_.effects[e].second += seconds_since(t0) + (e == buoyancy_index_ ? sampling : 0.0);
   }
 }
 

@@ -292,7 +292,12 @@ std::unique_ptr<BuoyancyEvaluator> make_buoyancy_evaluator(const WaterConfig& wa
 ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec3& centre,
                                    const Quat& orientation, const Wave& wave, double t,
                                    double water_density, double g) {
-  const Wave::Sample surface = wave.sample(centre.x(), t);
+  return buoyancy_tangent_plane(evaluator, centre, orientation, wave.sample(centre.x(), t), water_density, g);
+}
+
+ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec3& centre,
+                                   const Quat& orientation, const Wave::Sample& surface,
+                                   double water_density, double g) {
   const double eta = surface.elevation;
   const double slope = surface.slope;
   const Vec3 normal = Vec3(-slope, 0.0, 1.0).normalized();
@@ -479,7 +484,8 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
   for (std::size_t i = 0; i < n; ++i) {
     if (floes.fixed[i]) continue;
     const ForceMoment fm =
-        buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], wave_, ctx.time, density_, g_);
+        ctx.surface ? buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], (*ctx.surface)[i], density_, g_)
+                    : buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], wave_, ctx.time, density_, g_);
     force_[i] = fm.force;
     moment_[i] = fm.moment;
     floes.force[i] += fm.force;

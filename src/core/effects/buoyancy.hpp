@@ -64,9 +64,13 @@ struct ForceMoment {
   Vec3 moment = Vec3::Zero();  // N m about the floe centre
 };
 
-// the tangent-plane model for one floe
+// the tangent-plane model for one floe, with the wave at time t or the wave already sampled at
+// the centre's x
 ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec3& centre,
                                    const Quat& orientation, const Wave& wave, double t,
+                                   double water_density, double g);
+ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec3& centre,
+                                   const Quat& orientation, const Wave::Sample& surface,
                                    double water_density, double g);
 
 // reference: pressure rho_w g (eta(x) - z) integrated over the true curved surface

@@ -42,7 +42,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
     const Vec3 axis = floe_axis(q);
     // partly under water: the floe's lowest point below the surface at its x
     const double lowest = x.z() - r1 * std::sqrt(std::max(0.0, 1.0 - axis.z() * axis.z())) - r2;
-    const Wave::Sample surface = wave_.sample(x.x(), ctx.time);
+    const Wave::Sample surface = ctx.surface ? (*ctx.surface)[i] : wave_.sample(x.x(), ctx.time);
     if (!(lowest < surface.elevation)) continue;
 
     const Vec3 rel = (*ctx.velocity)[i] - surface.velocity;

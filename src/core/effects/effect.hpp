@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/effects/waves.hpp"
 #include "core/integrate.hpp"
 #include "core/state.hpp"
 
@@ -19,6 +20,9 @@ struct EffectContext {
   const std::vector<Vec3>* angular_velocity = nullptr;
   // per floe: 1 when another floe is pressed under it (interior of a pile: no drag)
   const std::vector<std::uint8_t>* covered = nullptr;
+  // per floe: the wave at its centre's x at `time`, sampled once for buoyancy and drag (null:
+  // each effect samples its own)
+  const std::vector<Wave::Sample>* surface = nullptr;
 };
 
 // how the energy ledger takes an effect's energy
