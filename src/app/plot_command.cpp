@@ -16,6 +16,7 @@ struct PlotOptions {
   std::string output;
   double smooth = 0.0;
   std::string title = "Force on the barrier";
+  std::vector<std::string> labels;  // one legend entry per run, in order (empty: from each run)
 };
 }  // namespace
 
@@ -27,7 +28,16 @@ CommandAction add_plot_command(CLI::App& cli) {
   sub->add_option("--smooth", opt->smooth, "moving average over this many seconds (e.g. one wave period, 8 s)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--title", opt->title, "title above the plot");
+  sub->add_option("--label", opt->labels,
+                  "legend entry of each run, in the order of the runs: give it once per run (default: H = ... m "
+                  "from a sweep's folder name or the run's scene)")
+      ->allow_extra_args(false);
   return [opt] {
+    if (!opt->labels.empty() && opt->labels.size() != opt->runs.size()) {
+      std::string msg = "--label given " + std::to_string(opt->labels.size()) + " time(s) for " +
+                        std::to_string(opt->runs.size()) + " run(s): give one per run, in the order of the runs";
+      throw InputError(msg);
+    }
     std::vector<ForceSeries> series;
     for (const auto& dir : opt->runs) {
       ForceSeries s = smoothed(read_force_series(dir), opt->smooth);
@@ -38,6 +48,7 @@ CommandAction add_plot_command(CLI::App& cli) {
         msg += " s)";
         throw InputError(msg);
       }
+      if (!opt->labels.empty()) s.label = opt->labels[series.size()];
       series.push_back(std::move(s));
     }
     plot_barrier_force(series, opt->output, opt->title);

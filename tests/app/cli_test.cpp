@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(
         HelpCase{"run", {"SCENE", "--output", "--set", "--threads", "--resume", "--force", "--quiet"}},
         HelpCase{"check", {"SCENE", "--set"}},
         HelpCase{"render", {"OUT", "--camera", "--frames", "--video", "--size", "--fps", "--from", "--to"}},
-        HelpCase{"plot", {"OUT", "--output", "--smooth"}},
+        HelpCase{"plot", {"OUT", "--output", "--smooth", "--title", "--label"}},
         HelpCase{"figure", {"NAME", "OUT", "--output"}},
         HelpCase{"sweep", {"SCENE", "--vary", "--output", "--jobs"}},
         HelpCase{"study", {"NAME", "--output"}},
@@ -306,5 +306,29 @@ INSTANTIATE_TEST_SUITE_P(
                       BadOverride{"NoEquals", "contact.stiffness", "contact.stiffness"},
                       BadOverride{"NotAKey", "contact..stiffness=1", "contact..stiffness"}),
     [](const ::testing::TestParamInfo<BadOverride>& info) { return info.param.name; });
+
+// ---- plot's legend ----
+
+TEST(PlotCommand, TakesOneLabelPerRunAndRefusesAnotherCountNamingBoth) {
+  TempDir dir("pancake-cli-plot-label");
+  for (const char* run : {"a", "b"}) {
+    std::string csv = "t,floes,barrier_force\n";
+    for (int i = 0; i <= 20; ++i) csv += std::to_string(0.5 * i) + ",10," + std::to_string(100.0 * i) + "\n";
+    write_file(dir / run / "series.csv", csv);
+  }
+  const std::string runs = shell_quote((dir / "a").string()) + " " + shell_quote((dir / "b").string());
+  const fs::path out = dir / "f.svg";
+  const CommandResult one = run_pancake("plot " + runs + " -o " + shell_quote(out.string()) + " --label 'current code'");
+  EXPECT_EQ(one.exit_code, 2) << one.output;
+  EXPECT_TRUE(contains(one.output, "--label given 1 time(s) for 2 run(s)")) << one.output;
+  EXPECT_FALSE(fs::exists(out));
+  // one value per --label: the second run's folder after a label is a run, not a label
+  const CommandResult two = run_pancake("plot --label 'current code' " + shell_quote((dir / "a").string()) +
+                                        " --label previous " + shell_quote((dir / "b").string()) + " -o " +
+                                        shell_quote(out.string()));
+  EXPECT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_TRUE(contains(two.output, "(2 runs)")) << two.output;
+  EXPECT_TRUE(fs::exists(out));
+}
 
 }  // namespace
