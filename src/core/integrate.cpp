@@ -17,14 +17,20 @@ Quat axis_angle(const Vec3& axis_unit, double angle) {
   return Quat(Eigen::AngleAxisd(angle, axis_unit));
 }
 
+// the Cayley quaternion times 1 + a²: (1 - a², 2a), a = rotation/4
+Quat cayley_unscaled(const Vec3& rotation) {
+  const Vec3 a = 0.25 * rotation;
+  return Quat(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
+}
+
 }  // namespace
 
 Quat cayley_step(const Vec3& body_rotation) {
   // q(n+1) = q(n) (1 + a)/(1 - a) with a = rotation/4 as a pure quaternion
-  const Vec3 a = 0.25 * body_rotation;
-  const double a2 = a.squaredNorm();
-  const double s = 1.0 / (1.0 + a2);
-  return Quat((1.0 - a2) * s, 2.0 * a.x() * s, 2.0 * a.y() * s, 2.0 * a.z() * s);
+  Quat c = cayley_unscaled(body_rotation);
+  const double s = 1.0 / (1.0 + (0.25 * body_rotation).squaredNorm());
+  c.coeffs() *= s;
+  return c;
 }
 
 Quat free_symmetric_rotation(const Quat& q, const Vec3& angular_momentum, const Vec3& inertia,
@@ -88,10 +94,8 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     for (std::size_t i = 0; i < n; ++i) {
       if (floes.fixed[i]) continue;
       floes.position[i] += dt * floes.velocity[i];
-      const Vec3 a = (0.25 * dt) * floes.angular_velocity[i];
-      const Quat turn(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
       Quat& q = floes.orientation[i];
-      q = turn * q;
+      q = cayley_unscaled(dt * floes.angular_velocity[i]) * q;
       q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());
     }
     return;

@@ -133,21 +133,20 @@ World::World(const Scene& scene)
   }
   // the water's effects feel gravity's g (or the standard one when the scene has none)
   const double g = scene.gravity ? scene.gravity->g : 9.81;
-  Wave& wave = wave_;
-  wave.g = g;
+  wave_.g = g;
   if (scene.waves) {
-    wave.height = scene.waves->height;
-    wave.length = scene.waves->length;
+    wave_.height = scene.waves->height;
+    wave_.length = scene.waves->length;
   }
   if (scene.gravity) effects_.push_back(std::make_unique<Gravity>(scene.gravity->g));
   if (scene.water) {
     buoyancy_index_ = effects_.size();
-    effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave, g));
+    effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave_, g));
   }
-  if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave));
+  if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave_));
   if (scene.inflow) {
     const double h_eq = scene.water ? equilibrium_height(shape_, scene.water->density) : 0.0;
-    inflow_ = std::make_unique<Inflow>(*scene.inflow, scene.domain.width, shape_, wave, h_eq, scene.run.seed);
+    inflow_ = std::make_unique<Inflow>(*scene.inflow, scene.domain.width, shape_, wave_, h_eq, scene.run.seed);
   }
   for (const auto& e : effects_) times_.effects.emplace_back(e->name(), 0.0);
 
