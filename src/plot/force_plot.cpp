@@ -163,7 +163,7 @@ void draw_force_figure(const std::vector<ForceSeries>& runs, const std::string& 
   PLFLT legend_w, legend_h;
   std::vector<PLINT> text_colors(colors);
   pllegend(&legend_w, &legend_h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT,
-           0.03, 0.03, 0.1, 0, 1, 1, 0, 0, n, opts.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(),
+           0.03, 0.03, 0.1, 0, 1, 1, 0, 0, n, opts.data(), 1.0, 1.0, 2.0, 0.0, text_colors.data(),
            texts.data(), nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(),
            nullptr, nullptr, nullptr, nullptr);
 }
