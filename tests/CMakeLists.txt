@@ -39,6 +39,18 @@ if(PANCAKE_STABILITY_SOURCES)
     PROPERTIES LABELS stability)
 endif()
 
+# the paper study's analysis script (scenes/paper/pile_law.py), where Python is installed (it
+# is not one of pancake's dependencies: the script is for reading runs, not for making them)
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME PileLaw.GivesBackTheThrustLawOfASyntheticRun
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper/pile_law_test.py
+                   ${CMAKE_SOURCE_DIR}/scenes/paper/pile_law.py)
+  set_tests_properties(PileLaw.GivesBackTheThrustLawOfASyntheticRun PROPERTIES LABELS paper)
+else()
+  message(STATUS "python3 not found: the test of scenes/paper/pile_law.py is left out")
+endif()
+
 # micro-benchmarks: built with the rest, run by hand (never as tests)
 file(GLOB PANCAKE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
 if(PANCAKE_BENCH_SOURCES)
