@@ -21,6 +21,7 @@ import argparse
 import csv
 import math
 import os
+import signal
 import sys
 from collections import defaultdict
 
@@ -64,6 +65,7 @@ def pile_length(points, barrier, level):
 
 
 def main():
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # quietly, into head or less
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("run", help="run folder (series.csv, profile.csv)")
     p.add_argument("--window", type=float, default=250.0, help="s, for the mean and peak force (250)")
@@ -88,12 +90,13 @@ def main():
 
     print(f"{a.run}: {len(t)} rows to t = {t[-1]:.1f} s, {floes} floes at the end")
     start = 0.0
-    while start < t[-1]:
+    while start < t[-1] - 0.01:  # not a window for the last row alone, a round-off past its end
         end = start + a.window
         f = [x for tt, x in zip(t, force) if start < tt <= end]
         pk = [x for tt, x in zip(t, peak) if start < tt <= end]
         if f:
-            print(f"  {start:6.0f}-{end:6.0f} s: mean {mean(f) / 1e3:7.2f} kN, peak {max(pk) / 1e3:6.1f} kN")
+            part = f" (only to {t[-1]:.1f} s)" if end > t[-1] + 0.01 else ""
+            print(f"  {start:6.0f}-{end:6.0f} s: mean {mean(f) / 1e3:7.2f} kN, peak {max(pk) / 1e3:6.1f} kN{part}")
         start = end
     k_peak = max(range(len(peak)), key=lambda i: peak[i])
     print(f"  highest peak {peak[k_peak] / 1e3:.1f} kN at t = {t[k_peak]:.1f} s")
