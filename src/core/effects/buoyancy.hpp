@@ -9,6 +9,7 @@
 // surface for measuring the tangent-plane model itself.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -31,15 +32,20 @@ struct Submerged {
 class BuoyancyEvaluator {
  public:
   virtual ~BuoyancyEvaluator() = default;
-  // h: signed distance of the centre above the plane (m); tilt in [0, pi/2] (rad)
-  virtual Submerged below_plane(double h, double tilt) const = 0;
+  // h: signed distance of the centre above the plane (m); the tilt, in [0, pi/2], by its sine
+  // and cosine (a unit pair: the floe's axis along the plane and along its normal), which is
+  // how the simulation knows it, without trigonometry
+  virtual Submerged below_plane(double h, double sin_tilt, double cos_tilt) const = 0;
+  // the same with the tilt in rad
+  Submerged below_plane(double h, double tilt) const { return below_plane(h, std::sin(tilt), std::cos(tilt)); }
 };
 
 // quadrature over the floe below the plane, split where the integrand has kinks
 class ExactBuoyancy final : public BuoyancyEvaluator {
  public:
   explicit ExactBuoyancy(const FloeShape& shape) : shape_(shape) {}
-  Submerged below_plane(double h, double tilt) const override;
+  using BuoyancyEvaluator::below_plane;
+  Submerged below_plane(double h, double sin_tilt, double cos_tilt) const override;
 
  private:
   FloeShape shape_;
@@ -47,11 +53,14 @@ class ExactBuoyancy final : public BuoyancyEvaluator {
 
 // table over h in [-e, e], e = r1 sin(tilt) + r2 the floe's half extent along the plane normal
 // (outside: empty or full, exact), and tilt in [0, pi/2], resolution (n_h, n_tilt), built with
-// ExactBuoyancy; bicubic Catmull-Rom interpolation keeps force and moment smooth (C1)
+// ExactBuoyancy; bicubic Catmull-Rom interpolation keeps force and moment smooth (C1). Its
+// coordinates are half-angle tangents of the cut and the tilt, so that a lookup takes square
+// roots and divisions, no trigonometry (buoyancy.cpp)
 class TableBuoyancy final : public BuoyancyEvaluator {
  public:
   TableBuoyancy(const FloeShape& shape, int n_h, int n_tilt);
-  Submerged below_plane(double h, double tilt) const override;
+  using BuoyancyEvaluator::below_plane;
+  Submerged below_plane(double h, double sin_tilt, double cos_tilt) const override;
 
  private:
   FloeShape shape_;
