@@ -64,8 +64,12 @@ void print_buoyancy_report(const Scene& scene, const FloeShape& shape) {
               worst_v, at_h, at_tilt * 180.0 / std::numbers::pi);
   std::printf("                            %.2e of its moment (V R)\n", worst_m);
   volatile double sink = 0.0;
-  const double t_table = seconds_per_call([&](int i) { sink = sink + table.below_plane(0.01 * (i % 7), 0.1).volume; });
-  const double t_exact = seconds_per_call([&](int i) { sink = sink + exact.below_plane(0.01 * (i % 7), 0.1).volume; });
+  // with the tilt's sine and cosine, as the simulation asks
+  const double sin_tilt = std::sin(0.1), cos_tilt = std::cos(0.1);
+  const double t_table =
+      seconds_per_call([&](int i) { sink = sink + table.below_plane(0.01 * (i % 7), sin_tilt, cos_tilt).volume; });
+  const double t_exact =
+      seconds_per_call([&](int i) { sink = sink + exact.below_plane(0.01 * (i % 7), sin_tilt, cos_tilt).volume; });
   Wave wave;
   if (scene.waves) {
     wave.height = scene.waves->height;

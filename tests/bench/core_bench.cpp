@@ -236,15 +236,18 @@ template <class Evaluator>
 void run_buoyancy(benchmark::State& state, const Evaluator& ev) {
   const FloeShape s = paper_floe();
   constexpr int n = 64;
-  std::vector<double> hs(n), tilts(n);
+  std::vector<double> hs(n), sines(n), cosines(n);
   for (int i = 0; i < n; ++i) {
-    tilts[i] = 0.5 * std::numbers::pi * ((i * 37) % n) / n;
-    const double e = s.r1 * std::sin(tilts[i]) + s.r2;
+    const double tilt = 0.5 * std::numbers::pi * ((i * 37) % n) / n;
+    sines[i] = std::sin(tilt);
+    cosines[i] = std::cos(tilt);
+    const double e = s.r1 * sines[i] + s.r2;
     hs[i] = e * (2.0 * ((i * 11) % n) / n - 1.0);
   }
   int k = 0;
   for (auto _ : state) {
-    const Submerged sub = ev.below_plane(hs[k], tilts[k]);
+    // the tilt by its sine and cosine, as the simulation passes it
+    const Submerged sub = ev.below_plane(hs[k], sines[k], cosines[k]);
     benchmark::DoNotOptimize(sub);
     k = (k + 1) & (n - 1);
   }

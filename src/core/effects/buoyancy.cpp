@@ -311,23 +311,26 @@ ForceMoment buoyancy_tangent_plane(const BuoyancyEvaluator& evaluator, const Vec
                                    double water_density, double g) {
   const double eta = surface.elevation;
   const double slope = surface.slope;
-  const Vec3 normal = Vec3(-slope, 0.0, 1.0).normalized();
-  const double h = (centre.z() - eta) * normal.z();
+  // the plane's unit normal (-slope, 0, 1) / sqrt(1 + slope^2); square roots and divisions
+  // are most of this function's time, so each is taken once
+  const double inv_len = 1.0 / std::sqrt(1.0 + slope * slope);
+  const Vec3 normal(-slope * inv_len, 0.0, inv_len);
+  const double h = (centre.z() - eta) * inv_len;
 
   // the shape is symmetric under axis -> -axis: take the axis on the plane normal's side
-  Vec3 axis = floe_axis(orientation);
-  if (axis.dot(normal) < 0.0) axis = -axis;
-  const double cos_tilt = axis.dot(normal);
-  const Vec3 in_plane = axis - cos_tilt * normal;
+  const Vec3 axis = floe_axis(orientation);
+  const double cos_axis = axis.dot(normal);
+  const double cos_tilt = std::abs(cos_axis);
+  const Vec3 in_plane = std::copysign(1.0, cos_axis) * axis - cos_tilt * normal;
   const double sin_tilt = in_plane.norm();
-  // at tilt 0 offset_t vanishes: any direction in the plane serves
-  const Vec3 along = sin_tilt > 1e-300 ? Vec3(in_plane / sin_tilt) : Vec3(normal.cross(Vec3::UnitY()).normalized());
 
   const Submerged sub = evaluator.below_plane(h, sin_tilt, cos_tilt);
   ForceMoment fm;
   if (!(sub.volume > 0.0)) return fm;
   fm.force = water_density * g * sub.volume * Vec3(-slope, 0.0, 1.0);
-  const Vec3 arm = sub.offset_t * along + sub.offset_n * normal;
+  // offset_t along the axis' projection on the plane; at tilt 0 it vanishes (any direction
+  // in the plane would serve)
+  const Vec3 arm = sub.offset_n * normal + (sin_tilt > 1e-300 ? Vec3((sub.offset_t / sin_tilt) * in_plane) : Vec3::Zero());
   fm.moment = arm.cross(fm.force);
   return fm;
 }
