@@ -210,7 +210,7 @@ namespace {
 //     the flat floe (near tilt 0 a face meets the plane at a grazing angle, and the volume
 //     changes over a depth of r1 tilt).
 // At 64 x 64 nodes the worst error is half that of the sine maps this replaced (asin and atan2
-// at each lookup), at half the cost. Ghost nodes are plain mirrors of the nodes inside.
+// at each lookup), in two thirds of the time. Ghost nodes are plain mirrors of the nodes inside.
 double extent_at(const FloeShape& shape, double sin_tilt) { return shape.r1 * sin_tilt + shape.r2; }
 double depth_coordinate(double u) { return u / (1.0 + std::sqrt((1.0 - u) * (1.0 + u))); }
 double tilt_coordinate(double sin_tilt, double cos_tilt) {

@@ -239,13 +239,27 @@ TableError table_error(const FloeShape& f, const TableBuoyancy& table, const Exa
   return e;
 }
 
-TEST(BuoyancyTable, DefaultResolutionIsWithinOnePermille) {
+TEST(BuoyancyTable, Table64x64IsWithinOnePermille) {
   const ExactSamples samples = exact_samples(paper, 397, 101);
   const TableBuoyancy table(paper, 64, 64);
   const TableError e = table_error(paper, table, samples);
   std::printf("[ table 64x64 ] worst error: volume %.2e of V, moment %.2e of V R\n", e.volume, e.moment);
   EXPECT_LT(e.volume, 1e-3);
   EXPECT_LT(e.moment, 1e-3);
+}
+
+TEST(BuoyancyTable, DefaultTableIsWithinATenthOfAPermille) {
+  // the scene's default resolution: a third-order interpolant at twice 64x64's nodes per axis
+  // should bring 64x64's worst error (2.1e-4 of V) down by about 2^2..2^3 (the order measured
+  // below is 2 to 3), to 3e-5..5e-5; 1e-4 leaves room for the kinks that hold the order to 2
+  const auto res = WaterConfig{}.table_resolution;
+  const ExactSamples samples = exact_samples(paper, 397, 101);
+  const TableBuoyancy table(paper, res[0], res[1]);
+  const TableError e = table_error(paper, table, samples);
+  std::printf("[ table %dx%d ] worst error: volume %.2e of V, moment %.2e of V R\n", res[0], res[1], e.volume,
+              e.moment);
+  EXPECT_LT(e.volume, 1e-4);
+  EXPECT_LT(e.moment, 1e-4);
 }
 
 TEST(BuoyancyTable, ErrorFallsWithResolution) {
