@@ -75,8 +75,38 @@ bool key_less(std::uint32_t a1, std::uint32_t b1, std::uint32_t a2, std::uint32_
 
 }  // namespace
 
+bool record_less(const ContactRecord& x, const ContactRecord& y) { return key_less(x.id_a, x.id_b, y.id_a, y.id_b); }
+
+std::vector<ContactRecord>::const_iterator find_record(const std::vector<ContactRecord>& history,
+                                                       const ContactRecord& key, std::size_t hint) {
+  const std::size_t n = history.size();
+  std::size_t lo = 0, hi = n;  // the answer lies in [lo, hi]
+  if (hint > n) hint = n;
+  if (hint < n && record_less(history[hint], key)) {
+    // forward: history[hint] < key, so the answer is past it
+    std::size_t step = 1;
+    lo = hint + 1;
+    while (lo + step - 1 < n && record_less(history[lo + step - 1], key)) {
+      lo += step;
+      step *= 2;
+    }
+    hi = std::min(n, lo + step - 1);
+  } else {
+    // backward: key <= history[hint] (or hint == n), so the answer is at or before it
+    std::size_t step = 1;
+    hi = hint;
+    while (hi >= step && !record_less(history[hi - step], key)) {
+      hi -= step;
+      step *= 2;
+    }
+    lo = hi >= step ? hi - step + 1 : 0;
+  }
+  return std::lower_bound(history.begin() + static_cast<std::ptrdiff_t>(lo),
+                          history.begin() + static_cast<std::ptrdiff_t>(hi), key, record_less);
+}
+
 void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
-                                    const std::vector<Vec3>& angular_velocity, double dt) {
+                                    const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint) {
   Active& c = active_[k];
   const ContactGeometry& g = c.geometry;
   ContactResult& r = c.result;
@@ -89,9 +119,8 @@ void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, cons
   rec.id_a = id_a;
   rec.id_b = id_b;
   // last step's record of this pair: the history is sorted by ids, as the contacts are
-  const auto h = std::lower_bound(history_.begin(), history_.end(), rec, [](const ContactRecord& x, const ContactRecord& y) {
-    return key_less(x.id_a, x.id_b, y.id_a, y.id_b);
-  });
+  const auto h = find_record(history_, rec, hint);
+  hint = static_cast<std::size_t>(h - history_.begin());
   std::uint64_t was_touching = 0;
   Vec3 tangential = Vec3::Zero();
   double twist = 0.0;
@@ -262,8 +291,12 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
   next_history_.resize(nc);
 
   // each contact's forces on their own, on any thread (in chunks, as the narrow phase)
-#pragma omp parallel for schedule(dynamic, contact_chunk) if (nc >= parallel_min_floes)
-  for (std::size_t k = 0; k < nc; ++k) evaluate_contact(k, floes, velocity, angular_velocity, dt);
+#pragma omp parallel if (nc >= parallel_min_floes)
+  {
+    std::size_t hint = 0;
+#pragma omp for schedule(dynamic, contact_chunk)
+    for (std::size_t k = 0; k < nc; ++k) evaluate_contact(k, floes, velocity, angular_velocity, dt, hint);
+  }
 
   // then summed into the floes and the step's totals in contact order, as one thread would:
   // the bits do not depend on the thread count

@@ -31,6 +31,16 @@ struct ContactRecord {
   double twist = 0.0;  // N m, its twisting spring: the moment on b about the contact normal
 };
 
+// records in order of (id_a, id_b), as the history keeps them
+bool record_less(const ContactRecord& x, const ContactRecord& y);
+
+// std::lower_bound(history, key, record_less), found by galloping from position hint: the
+// same position, in a few probes when it lies near the hint. Contacts and their records are
+// both in id order, so each contact's record is usually just past the last one found (a
+// binary search over the whole history cost about 8% of the force stage in a pile)
+std::vector<ContactRecord>::const_iterator find_record(const std::vector<ContactRecord>& history,
+                                                       const ContactRecord& key, std::size_t hint);
+
 // sums over the contacts of one step
 struct ContactStepStats {
   std::size_t contacts = 0;           // touching pairs, barrier included
@@ -106,8 +116,10 @@ class ContactStage {
     ContactResult result;
   };
   // the forces of active contact k into its result and its record into next_history_[k]
+  // hint: where the last contact this thread evaluated found its record (contacts and
+  // records are both in id order, so the next one is usually just after it)
   void evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
-                        const std::vector<Vec3>& angular_velocity, double dt);
+                        const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint);
 
   ContactLaw law_;
   FloeShape shape_;
