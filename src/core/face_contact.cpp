@@ -85,6 +85,15 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
     }
   }
   std::array<FacePoint, FaceQuadrature::count> pts;
+  // The window's square root and division are needed only for points in its band: a point
+  // whose squared distance from the other's axis is clearly past the band's outer edge is
+  // out (t <= 0), one clearly inside its inner edge is wholly in (t >= 1). "Clearly" is a
+  // relative margin of 1e-12, far above the round-off of the test it replaces, so every
+  // point takes the branch it would take through rho and t: the same bits.
+  const double outer = r1 + window;
+  const double outer2 = outer * outer * (1.0 + 1e-12);
+  const double inner = outer - window * (1.0 + 1e-12);
+  const double inner2 = inner > 0.0 ? inner * inner * (1.0 - 1e-12) : -1.0;
   // one side: the points of a disk (centre, in-plane axes) against the face of `other`
   auto side = [&](const Vec3& centre, const Vec3& e1, const Vec3& e2, const Vec3& other, const Vec3& other_axis,
                   double side_sign, int bit0, bool of_b, double share) {
@@ -95,9 +104,20 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
       const Vec3 d = x - other;
       const double h = d.dot(other_axis);
       const Vec3 lateral = d - h * other_axis;
-      const double rho = lateral.norm();
-      const double t = (r1 + window - rho) / window;
-      if (t <= 0.0) continue;
+      const double rho2 = lateral.squaredNorm();
+      if (rho2 > outer2) continue;
+      double chi = 1.0, dchi = 0.0;
+      Vec3 outward = Vec3::Zero();
+      if (rho2 > inner2) {
+        const double rho = std::sqrt(rho2);
+        const double t = (r1 + window - rho) / window;
+        if (t <= 0.0) continue;
+        if (t < 1.0) {
+          chi = t * t * (3.0 - 2.0 * t);
+          dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
+          outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
+        }
+      }
       FacePoint& p = pts[count++];
       p.x = x;
       p.w = q.weight[i];
@@ -105,14 +125,9 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
       p.overlap = reach - side_sign * h;
       // from a toward b: away from a's face for b's points, into b's face for a's
       p.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
-      if (t >= 1.0) {
-        p.chi = 1.0;
-        p.dchi = 0.0;
-      } else {
-        p.chi = t * t * (3.0 - 2.0 * t);
-        p.dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
-        p.outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
-      }
+      p.chi = chi;
+      p.dchi = dchi;
+      if (dchi != 0.0) p.outward = outward;
       if (side_sign * h <= 0.0) m.cores_intersect = true;
       total += p.w * p.chi;
       if (p.overlap > 0.0) pressed += p.w * p.chi * p.overlap * p.overlap;
