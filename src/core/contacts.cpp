@@ -67,15 +67,9 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   }
 }
 
-namespace {
-
-bool key_less(std::uint32_t a1, std::uint32_t b1, std::uint32_t a2, std::uint32_t b2) {
-  return a1 < a2 || (a1 == a2 && b1 < b2);
+bool record_less(const ContactRecord& x, const ContactRecord& y) {
+  return x.id_a < y.id_a || (x.id_a == y.id_a && x.id_b < y.id_b);
 }
-
-}  // namespace
-
-bool record_less(const ContactRecord& x, const ContactRecord& y) { return key_less(x.id_a, x.id_b, y.id_a, y.id_b); }
 
 std::vector<ContactRecord>::const_iterator find_record(const std::vector<ContactRecord>& history,
                                                        const ContactRecord& key, std::size_t hint) {

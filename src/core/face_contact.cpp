@@ -110,7 +110,7 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
       Vec3 outward = Vec3::Zero();
       if (rho2 > inner2) {
         const double rho = std::sqrt(rho2);
-        const double t = (r1 + window - rho) / window;
+        const double t = (outer - rho) / window;
         if (t <= 0.0) continue;
         if (t < 1.0) {
           chi = t * t * (3.0 - 2.0 * t);
@@ -127,7 +127,7 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
       p.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
       p.chi = chi;
       p.dchi = dchi;
-      if (dchi != 0.0) p.outward = outward;
+      p.outward = outward;
       if (side_sign * h <= 0.0) m.cores_intersect = true;
       total += p.w * p.chi;
       if (p.overlap > 0.0) pressed += p.w * p.chi * p.overlap * p.overlap;
