@@ -1,9 +1,11 @@
 #include "core/contacts.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/face_contact.hpp"
+#include "core/parallel.hpp"
 
 namespace pancake {
 
@@ -13,9 +15,6 @@ namespace {
 // wave speeds (~1.4 m/s, 0.9 ms steps) the list lasts ~40 steps, and it lists ~20% more pairs
 // than touch-candidates
 constexpr double skin_fraction = 0.1;
-
-// contacts handed to a thread at a time
-constexpr int contact_chunk = 32;
 
 }  // namespace
 
@@ -31,38 +30,86 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
 void ContactStage::find_contacts(const FloeArrays& floes) {
   neighbours_.find_pairs(floes.position, floes.id, candidates_);
   const std::size_t nc = candidates_.size();
-  candidate_geometry_.resize(nc);
+  const auto n = static_cast<std::uint32_t>(floes.size());
 
-  // narrow phase: each candidate on its own, so threads cannot change the result. Handed out
-  // in small chunks as threads come free: a pile's pairs (face manifolds, several times the
-  // cost of a rim contact) sit unevenly among the slots (for a long while the pile holds the
-  // older, lower ids), so equal halves of the list are not equal work
-#pragma omp parallel for schedule(dynamic, contact_chunk) if (nc >= parallel_min_floes)
-  for (std::size_t k = 0; k < nc; ++k) {
-    const CandidatePair& p = candidates_[k];
-    if (floes.fixed[p.a] && floes.fixed[p.b]) {
-      candidate_geometry_[k].touching = false;
-      continue;
-    }
-    const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
-    const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
-                      floe_axis(floes.orientation[p.b]), shape_.r1};
-    candidate_geometry_[k] = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_);
+  // one block per thread, cut between floes. Each candidate is on its own, so where the cuts
+  // fall cannot change the result, only how evenly the threads are loaded: the cuts follow
+  // the time each block took to find and evaluate at the last step (a pile's pairs cost
+  // several times the others, and sit unevenly among the slots)
+  const std::size_t nb = nc >= parallel_min_floes ? static_cast<std::size_t>(std::max(1, max_threads())) : 1;
+  balance_blocks(nb);
+  blocks_.resize(nb);
+  block_floes_.assign(nb + 1, n);
+  block_candidates_.assign(nb + 1, nc);
+  block_floes_[0] = 0;
+  block_candidates_[0] = 0;
+  for (std::size_t t = 1; t < nb; ++t) {
+    std::size_t k = std::max(static_cast<std::size_t>(block_share_[t] * static_cast<double>(nc)), block_candidates_[t - 1]);
+    k = std::min(k, nc);
+    while (k > 0 && k < nc && candidates_[k].a == candidates_[k - 1].a) ++k;
+    block_candidates_[t] = k;
+    block_floes_[t] = k < nc ? std::max(candidates_[k].a, block_floes_[t - 1]) : n;
   }
+  if (nb == 1) {
+    find_block(floes, 0, n, 0, nc, blocks_[0]);
+    return;
+  }
+#pragma omp parallel num_threads(static_cast<int>(nb))
+  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
+    const auto t0 = std::chrono::steady_clock::now();
+    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t], block_candidates_[t + 1], blocks_[t]);
+    block_seconds_[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+}
 
-  active_.clear();
-  std::size_t k = 0;
-  const std::size_t n = floes.size();
+void ContactStage::balance_blocks(std::size_t nb) {
+  if (block_share_.size() != nb + 1) {
+    // even shares to start with
+    block_share_.resize(nb + 1);
+    for (std::size_t t = 0; t <= nb; ++t) block_share_[t] = static_cast<double>(t) / static_cast<double>(nb);
+    block_seconds_.assign(nb, 0.0);
+    return;
+  }
+  double total = 0.0;
+  for (double s : block_seconds_) total += s;
+  if (!(total > 0.0)) return;
+  // the time per candidate taken as even within each block: new cuts where the running time
+  // reaches total t / nb, half way from the old cuts (a block's time wobbles from step to step)
+  const std::vector<double>& share = block_share_;
+  std::vector<double>& next = block_next_share_;
+  next.resize(nb + 1);
+  double run = 0.0;
+  std::size_t b = 0;
+  for (std::size_t t = 1; t < nb; ++t) {
+    const double target = total * static_cast<double>(t) / static_cast<double>(nb);
+    while (b < nb && run + block_seconds_[b] < target) run += block_seconds_[b++];
+    const double within = b < nb && block_seconds_[b] > 0.0 ? (target - run) / block_seconds_[b] : 0.0;
+    next[t] = b < nb ? share[b] + within * (share[b + 1] - share[b]) : 1.0;
+  }
+  for (std::size_t t = 1; t < nb; ++t) block_share_[t] = 0.5 * (block_share_[t] + next[t]);
+  std::fill(block_seconds_.begin(), block_seconds_.end(), 0.0);
+}
+
+void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
+                              std::size_t begin, std::size_t end, std::vector<Active>& out) const {
+  out.clear();
+  std::size_t k = begin;
   // in slot order: a's floe contacts (sorted by b), then a's barrier contact
-  for (std::uint32_t a = 0; a < n; ++a) {
-    for (; k < nc && candidates_[k].a == a; ++k)
-      if (candidate_geometry_[k].touching)
-        active_.push_back({a, candidates_[k].b, false, candidates_[k].shift_y, candidate_geometry_[k], {}});
+  for (std::uint32_t a = first; a < last; ++a) {
+    for (; k < end && candidates_[k].a == a; ++k) {
+      const CandidatePair& p = candidates_[k];
+      if (floes.fixed[p.a] && floes.fixed[p.b]) continue;
+      const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
+      const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
+                        floe_axis(floes.orientation[p.b]), shape_.r1};
+      const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_);
+      if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
+    }
     if (barrier_x_ && !floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
-      ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
-      if (g.touching) active_.push_back({a, 0, true, 0.0, g, {}});
+      const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
+      if (g.touching) out.push_back({a, 0, true, 0.0, g, {}, {}});
     }
   }
 }
@@ -99,16 +146,15 @@ std::vector<ContactRecord>::const_iterator find_record(const std::vector<Contact
                           history.begin() + static_cast<std::ptrdiff_t>(hi), key, record_less);
 }
 
-void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
+void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const std::vector<Vec3>& velocity,
                                     const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint) {
-  Active& c = active_[k];
   const ContactGeometry& g = c.geometry;
   ContactResult& r = c.result;
   r = ContactResult{};
   const std::uint32_t id_a = floes.id[c.a];
   const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
 
-  ContactRecord& rec = next_history_[k];
+  ContactRecord& rec = c.record;
   rec = ContactRecord{};
   rec.id_a = id_a;
   rec.id_b = id_b;
@@ -281,92 +327,99 @@ void ContactStage::evaluate_contact(std::size_t k, const FloeArrays& floes, cons
 
 void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                                 const std::vector<Vec3>& angular_velocity, double dt) {
-  const std::size_t nc = active_.size();
-  next_history_.resize(nc);
-
-  // each contact's forces on their own, on any thread (in chunks, as the narrow phase)
-#pragma omp parallel if (nc >= parallel_min_floes)
-  {
+  // each contact's forces on their own, each block on the thread that found it
+  const std::size_t nb = blocks_.size();
+  auto evaluate_block = [&](std::vector<Active>& block) {
     std::size_t hint = 0;
-#pragma omp for schedule(dynamic, contact_chunk)
-    for (std::size_t k = 0; k < nc; ++k) evaluate_contact(k, floes, velocity, angular_velocity, dt, hint);
+    for (Active& c : block) evaluate_contact(c, floes, velocity, angular_velocity, dt, hint);
+  };
+  if (nb == 1) {
+    evaluate_block(blocks_[0]);
+  } else {
+#pragma omp parallel num_threads(static_cast<int>(nb))
+    for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
+      const auto t0 = std::chrono::steady_clock::now();
+      evaluate_block(blocks_[t]);
+      block_seconds_[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   }
 
   // then summed into the floes and the step's totals in contact order, as one thread would:
   // the bits do not depend on the thread count
   stats_ = ContactStepStats{};
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < nc; ++k) {
-    const Active& c = active_[k];
-    const ContactResult& r = c.result;
-    const ContactRecord& rec = next_history_[k];
-    floes.force[c.a] -= r.force_on_b;
-    floes.torque[c.a] -= r.torque_on_a;
-    // passing through: core disks that cut each other have no closest direction left to push
-    // apart along. Against the barrier the normal stays +x however deep the overlap: a core
-    // past the wall is an overrun, counted, and a floe is passing through only once all of it
-    // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
-    bool through = false;
-    if (c.barrier) {
-      stats_.barrier_force += r.force_on_b.x();
-      const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
-      const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
-      const double x = floes.position[c.a].x();
-      const double past = x + core_reach - *barrier_x_;
-      if (past > 0.0) {
-        ++stats_.barrier_overruns;
-        if (past > stats_.barrier_overrun_depth) {
-          stats_.barrier_overrun_depth = past;
-          stats_.overrun_floe = rec.id_a;
-        }
-      }
-      through = x - core_reach - shape_.r2 >= *barrier_x_;
-    } else {
-      through = c.geometry.cores_intersect || r.cores_intersect;
-      floes.force[c.b] += r.force_on_b;
-      floes.torque[c.b] += r.torque_on_b;
-    }
-    stats_.elastic_energy += r.elastic_energy;
-    stats_.friction_loss += r.friction_loss;
-    stats_.abs_power += r.abs_power;
-    if (r.max_overlap > stats_.max_overlap) {
-      stats_.max_overlap = r.max_overlap;
-      stats_.worst_a = rec.id_a;
-      stats_.worst_b = rec.id_b;
-    }
-    if (through && stats_.interpenetrations++ == 0) {
-      stats_.cut_a = rec.id_a;
-      stats_.cut_b = rec.id_b;
-    }
-    if (r.pressed) ++stats_.contacts;
-    // a pair in reach that presses nowhere and keeps no spring leaves no record
-    if (r.pressed || rec.tangential.squaredNorm() > 0.0) next_history_[kept++] = rec;
-  }
-  next_history_.resize(kept);
+  next_history_.clear();
+  for (const std::vector<Active>& block : blocks_)
+    for (const Active& c : block) sum_contact(c, floes);
   history_.swap(next_history_);
+}
+
+void ContactStage::sum_contact(const Active& c, FloeArrays& floes) {
+  const ContactResult& r = c.result;
+  const ContactRecord& rec = c.record;
+  floes.force[c.a] -= r.force_on_b;
+  floes.torque[c.a] -= r.torque_on_a;
+  // passing through: core disks that cut each other have no closest direction left to push
+  // apart along. Against the barrier the normal stays +x however deep the overlap: a core
+  // past the wall is an overrun, counted, and a floe is passing through only once all of it
+  // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
+  bool through = false;
+  if (c.barrier) {
+    stats_.barrier_force += r.force_on_b.x();
+    const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
+    const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
+    const double x = floes.position[c.a].x();
+    const double past = x + core_reach - *barrier_x_;
+    if (past > 0.0) {
+      ++stats_.barrier_overruns;
+      if (past > stats_.barrier_overrun_depth) {
+        stats_.barrier_overrun_depth = past;
+        stats_.overrun_floe = rec.id_a;
+      }
+    }
+    through = x - core_reach - shape_.r2 >= *barrier_x_;
+  } else {
+    through = c.geometry.cores_intersect || r.cores_intersect;
+    floes.force[c.b] += r.force_on_b;
+    floes.torque[c.b] += r.torque_on_b;
+  }
+  stats_.elastic_energy += r.elastic_energy;
+  stats_.friction_loss += r.friction_loss;
+  stats_.abs_power += r.abs_power;
+  if (r.max_overlap > stats_.max_overlap) {
+    stats_.max_overlap = r.max_overlap;
+    stats_.worst_a = rec.id_a;
+    stats_.worst_b = rec.id_b;
+  }
+  if (through && stats_.interpenetrations++ == 0) {
+    stats_.cut_a = rec.id_a;
+    stats_.cut_b = rec.id_b;
+  }
+  if (r.pressed) ++stats_.contacts;
+  // a pair in reach that presses nowhere and keeps no spring leaves no record
+  if (r.pressed || rec.tangential.squaredNorm() > 0.0) next_history_.push_back(rec);
 }
 
 void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
   // more than 45 degrees from the horizontal: one floe lies on the other
-  for (const Active& c : active_) {
-    if (c.barrier || !c.result.pressed) continue;
+  for_each_contact([&](const Active& c) {
+    if (c.barrier || !c.result.pressed) return;
     const double nz = c.geometry.normal.z();
     if (nz > std::sqrt(0.5)) covered[c.b] = 1;
     else if (nz < -std::sqrt(0.5)) covered[c.a] = 1;
-  }
+  });
 }
 
 ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
   // the dashpots' loss rate is minus the power of their forces and torques on the floes
   DampingLoss loss;
   const double h = 0.5 * dt;
-  for (const Active& c : active_) {
+  for_each_contact([&](const Active& c) {
     const ContactResult& r = c.result;
     double rate = r.damping_on_b.dot(floes.velocity[c.a]) + r.damping_torque_a.dot(floes.angular_velocity[c.a]);
     if (!c.barrier) rate -= r.damping_on_b.dot(floes.velocity[c.b]) + r.damping_torque_b.dot(floes.angular_velocity[c.b]);
     loss.now += h * 0.5 * (r.damping_step_loss + rate);
     loss.later += h * 0.5 * (3.0 * rate - r.damping_step_loss);
-  }
+  });
   return loss;
 }
 

@@ -114,12 +114,26 @@ class ContactStage {
     double shift_y;
     ContactGeometry geometry;
     ContactResult result;
+    ContactRecord record;  // what the contact carries to the next step
   };
-  // the forces of active contact k into its result and its record into next_history_[k]
-  // hint: where the last contact this thread evaluated found its record (contacts and
-  // records are both in id order, so the next one is usually just after it)
-  void evaluate_contact(std::size_t k, const FloeArrays& floes, const std::vector<Vec3>& velocity,
+  // the forces of contact c into its result and its record; hint: where the last contact
+  // this thread evaluated found its record (contacts and records are both in id order, so the
+  // next one is usually just after it)
+  void evaluate_contact(Active& c, const FloeArrays& floes, const std::vector<Vec3>& velocity,
                         const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint);
+  // the contacts of floes [first, last) of candidates [begin, end) into out, in slot order
+  void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last, std::size_t begin,
+                  std::size_t end, std::vector<Active>& out) const;
+  // the cuts between nb blocks, from the last step's times
+  void balance_blocks(std::size_t nb);
+  // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
+  // keeps one) onto next_history_
+  void sum_contact(const Active& c, FloeArrays& floes);
+  template <class F>
+  void for_each_contact(F&& f) const {
+    for (const std::vector<Active>& block : blocks_)
+      for (const Active& c : block) f(c);
+  }
 
   ContactLaw law_;
   FloeShape shape_;
@@ -128,8 +142,19 @@ class ContactStage {
   double parallel_cos_;
   NeighbourList neighbours_;
   std::vector<CandidatePair> candidates_;
-  std::vector<ContactGeometry> candidate_geometry_;
-  std::vector<Active> active_;
+  // This step's contacts in blocks, one per thread: block t holds the contacts of the floes
+  // in slots [block_floes_[t], block_floes_[t + 1]), found from candidates [block_candidates_[t],
+  // block_candidates_[t + 1]), in slot order, so that the blocks in turn are all contacts in
+  // order. A thread finds and evaluates its own block: the two cores of a machine may share
+  // no cache (on the 2-core machine a cache line takes ~250 ns from one to the other), and
+  // handing contacts out in chunks to whichever thread came free moved most of them across
+  // twice a step.
+  std::vector<std::vector<Active>> blocks_;
+  std::vector<std::uint32_t> block_floes_;
+  std::vector<std::size_t> block_candidates_;
+  std::vector<double> block_share_;    // the cuts, as shares of the candidates (nb + 1)
+  std::vector<double> block_seconds_;  // what each block took to find and evaluate, s
+  std::vector<double> block_next_share_;
   std::vector<ContactRecord> history_, next_history_;
   ContactStepStats stats_;
 };

@@ -8,6 +8,10 @@
 #include <cmath>
 #include <cstdio>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "scene_builders.hpp"
 
 namespace pancake {
@@ -251,6 +255,74 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
     }
   }
   EXPECT_GT(checked, 100000);
+}
+
+// Each thread finds and evaluates the contacts of its own block of floes, with cuts that follow
+// the last step's times; the forces are then summed in contact order. A pile pressed together
+// from the start (two layers, the upper one resting half on four floes of the lower, every
+// floe tilted and moving a little) must step to the same bits on any number of threads,
+// wherever the cuts fall.
+TEST(ContactBlocks, SameBitsForAnyThreadCount) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: one thread only";
+#else
+  auto pile = [] {
+    Scene s = contact_scene(0.25, 0.35, 1.0);
+    const double spacing = 0.985;  // 1.5 cm rim overlaps
+    for (int layer = 0; layer < 2; ++layer)
+      for (int i = 0; i < 16; ++i)
+        for (int j = 0; j < 12; ++j) {
+          const double k = 16 * j + i + 200 * layer;
+          const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), 0.16 * layer};
+          const Vec3d v{0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.0};
+          const Vec3d n{0.03 * std::sin(2.1 * k), 0.03 * std::cos(0.7 * k), 1.0};
+          s.floes.place.push_back(floe_at(p, v, n));
+        }
+    return s;
+  };
+  struct Result {
+    std::vector<Vec3> x, v, w;
+    std::vector<Quat> q;
+    double dissipated = 0.0, elastic = 0.0;
+    std::size_t contacts = 0;
+  };
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    World w(pile());
+    Result r;
+    for (int k = 0; k < 150; ++k) {
+      w.step();
+      r.contacts = std::max(r.contacts, w.contact_stats()->contacts);
+    }
+    r.x = w.floes().position;
+    r.v = w.floes().velocity;
+    r.w = w.floes().angular_velocity;
+    r.q = w.floes().orientation;
+    r.dissipated = w.ledger().dissipated_normal;
+    r.elastic = w.contact_stats()->elastic_energy;
+    return r;
+  };
+  const int before = omp_get_max_threads();
+  const Result one = run(1);
+  omp_set_num_threads(before);
+  // more contacts than the size from which the contacts are split into blocks
+  ASSERT_GT(one.contacts, 2 * parallel_min_floes);
+  ASSERT_GT(one.dissipated, 0.0);
+  for (int threads : {2, 3, 4, 7}) {
+    const Result other = run(threads);
+    omp_set_num_threads(before);
+    ASSERT_EQ(other.x.size(), one.x.size());
+    for (std::size_t i = 0; i < one.x.size(); ++i) {
+      ASSERT_EQ(other.x[i], one.x[i]) << "floe " << i << " on " << threads << " threads";
+      ASSERT_EQ(other.v[i], one.v[i]) << "floe " << i << " on " << threads << " threads";
+      ASSERT_EQ(other.w[i], one.w[i]) << "floe " << i << " on " << threads << " threads";
+      ASSERT_EQ(other.q[i].coeffs(), one.q[i].coeffs()) << "floe " << i << " on " << threads << " threads";
+    }
+    EXPECT_EQ(other.dissipated, one.dissipated) << threads << " threads";
+    EXPECT_EQ(other.elastic, one.elastic) << threads << " threads";
+    EXPECT_EQ(other.contacts, one.contacts) << threads << " threads";
+  }
+#endif
 }
 
 }  // namespace
