@@ -14,6 +14,7 @@ struct CandidatePair {
   std::uint32_t a;  // slot, a < b
   std::uint32_t b;  // slot
   double shift_y;   // m, added to b's y to bring it next to a across the periodic seam
+  std::uint32_t listed = 0;  // the pair's place in the neighbour list (core/neighbour_list.hpp)
 };
 
 class BroadPhase {

@@ -30,6 +30,10 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
 void ContactStage::find_contacts(const FloeArrays& floes) {
   neighbours_.find_pairs(floes.position, floes.id, candidates_);
   const std::size_t nc = candidates_.size();
+  if (neighbours_.rebuilds() != separation_list_) {
+    separation_.assign(neighbours_.listed_count(), Vec3::Zero());
+    separation_list_ = neighbours_.rebuilds();
+  }
   const auto n = static_cast<std::uint32_t>(floes.size());
 
   // one block per thread, cut between floes. Each candidate is on its own, so where the cuts
@@ -91,7 +95,7 @@ void ContactStage::balance_blocks(std::size_t nb) {
 }
 
 void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
-                              std::size_t begin, std::size_t end, std::vector<Active>& out) const {
+                              std::size_t begin, std::size_t end, std::vector<Active>& out) {
   out.clear();
   std::size_t k = begin;
   // in slot order: a's floe contacts (sorted by b), then a's barrier contact
@@ -102,7 +106,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
       const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
                         floe_axis(floes.orientation[p.b]), shape_.r1};
-      const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_);
+      const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
       if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
     }
     if (barrier_x_ && !floes.fixed[a] &&

@@ -123,7 +123,7 @@ class ContactStage {
                         const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint);
   // the contacts of floes [first, last) of candidates [begin, end) into out, in slot order
   void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last, std::size_t begin,
-                  std::size_t end, std::vector<Active>& out) const;
+                  std::size_t end, std::vector<Active>& out);
   // the cuts between nb blocks, from the last step's times
   void balance_blocks(std::size_t nb);
   // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
@@ -156,6 +156,12 @@ class ContactStage {
   std::vector<double> block_seconds_;  // what each block took to find and evaluate, s
   std::vector<double> block_next_share_;
   std::vector<ContactRecord> history_, next_history_;
+  // for each pair of the neighbour list, its closest direction when last computed (zero: not
+  // yet), which bounds most near misses apart at the next step (floe_floe_contact). It only
+  // saves work: a step restored without it gives the same bits. Cleared when the list is
+  // rebuilt (its pairs then change places).
+  std::vector<Vec3> separation_;
+  std::uint64_t separation_list_ = ~std::uint64_t{0};  // the list's rebuild it belongs to
   ContactStepStats stats_;
 };
 

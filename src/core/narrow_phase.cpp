@@ -347,7 +347,7 @@ ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x) {
 }
 
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
-                                  double parallel_cos) {
+                                  double parallel_cos, Vec3* separation) {
   ContactGeometry g;
   const double reach = r2a + r2b;
   const Vec3 delta = b.centre - a.centre;
@@ -431,6 +431,16 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
     const double bound = std::max(gap, std::max(along_a, along_b));
     if (bound >= reach) return apart(bound);
+    // along the given direction, usually last step's closest one: the near misses of a pile
+    // (rims passing within a few centimetres, their extents along the centre line and the
+    // axes overlapping) barely move in a step, and this bounds most of them apart. The margin
+    // is far above the bound's round-off, and the closest points' distance is never below
+    // the bound, so a pair let through here would have been found apart there too
+    if (separation && separation->squaredNorm() > 0.0) {
+      const Vec3& n = *separation;
+      const double along_n = n.dot(delta) - a.r1 * n.cross(a.axis).norm() - b.r1 * n.cross(b.axis).norm();
+      if (along_n >= reach + 1e-12 * (a.r1 + b.r1 + reach)) return apart(along_n);
+    }
   }
   if (g.share > 0.0) {
     const ClosestPoints cp = disk_disk_closest(a, b);
@@ -439,6 +449,7 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     Vec3 n;
     if (cp.distance > 1e-9 * scale) {
       n = (cp.on_b - cp.on_a) / cp.distance;
+      if (separation) *separation = n;
     } else {
       // the cores touch or cut each other: no closest direction, fall back on the geometry
       g.cores_intersect = true;

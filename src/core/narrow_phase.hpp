@@ -81,8 +81,14 @@ struct ContactGeometry {
 
 // Contact between floes a and b (b's centre already shifted across the periodic seam).
 // parallel_cos: cos(face angle); at or above 2 (face angle 0) the pair is always one point.
+// separation, if given: on entry a unit direction (a toward b) along which the disks' extents
+// may prove the pair out of reach without its closest points (zero: none), typically the
+// pair's closest direction at the last step; on return the closest direction, where the
+// closest points were computed. A pair proven apart that way is not touching, as it would
+// have been without: the direction changes what the call costs, never what it says about a
+// touching pair.
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
-                                  double parallel_cos);
+                                  double parallel_cos, Vec3* separation = nullptr);
 
 // Contact between floe a and the barrier plane x = plane_x (normal +x toward the wall): the
 // same blend, with s = s_theta of the angle between the floe's axis and the wall's normal

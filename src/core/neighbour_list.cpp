@@ -54,7 +54,8 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
     const Vec3 d = positions[c.b] - positions[c.a];
     const double shift = -width_ * std::round(d.y() / width_);
     const double dy = d.y() + shift;
-    if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2) out.push_back({c.a, c.b, shift});
+    if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
+      out.push_back({c.a, c.b, shift, static_cast<std::uint32_t>(k)});
   }
 }
 

@@ -27,6 +27,9 @@ class NeighbourList {
   double reach() const { return reach_; }
   double skin() const { return skin_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
+  // pairs listed at the last rebuild; a returned pair's `listed` is its place among them, the
+  // same from one rebuild to the next
+  std::size_t listed_count() const { return listed_.size(); }
 
  private:
   bool must_rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) const;

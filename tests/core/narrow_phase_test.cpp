@@ -543,6 +543,52 @@ TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
   EXPECT_GT(near_parallel_apart, 50);
 }
 
+// The direction a pair remembers from the last step (or any unit direction at all) may prove
+// it out of reach early; it must never change what the narrow phase says of a touching pair,
+// nor call a touching pair apart. Pairs near contact, moved a little as in a step, then asked
+// with last call's closest direction, with that direction turned by up to 0.2 rad (a poorer
+// bound, still a bound), and with none.
+TEST(NarrowPhaseFloeFloe, RememberedSeparationChangesNoTouchingPair) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double r2 = 0.0835;
+  int touching = 0, bounded_apart = 0, turned_bounded_apart = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const CoreDisk a = random_disk(rng, 0, nullptr);
+    const CoreDisk b = random_disk(rng, trial % 4, &a);
+    Vec3 separation = Vec3::Zero();
+    floe_floe_contact(a, r2, b, r2, parallel_cos, &separation);
+    // a step later: b moved by up to 3 mm and turned by up to 3 mrad
+    CoreDisk b2 = b;
+    b2.centre += 0.003 * Vec3(u(rng), u(rng), u(rng));
+    b2.axis = (Eigen::AngleAxisd(0.003 * u(rng), Vec3(u(rng), u(rng), 1.0).normalized()) * b.axis).normalized();
+    const ContactGeometry cold = floe_floe_contact(a, r2, b2, r2, parallel_cos);
+    Vec3 turned = (Eigen::AngleAxisd(0.2 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()) * separation).normalized();
+    if (separation.squaredNorm() == 0.0) turned.setZero();
+    for (Vec3* given : {&separation, &turned}) {
+      const bool remembered = given == &separation;
+      const ContactGeometry g = floe_floe_contact(a, r2, b2, r2, parallel_cos, given);
+      ASSERT_EQ(g.touching, cold.touching) << "trial " << trial << (remembered ? " (remembered)" : " (turned)");
+      if (!cold.touching) {
+        if (g.distance != cold.distance) ++(remembered ? bounded_apart : turned_bounded_apart);
+        continue;
+      }
+      if (remembered) ++touching;
+      EXPECT_EQ(g.distance, cold.distance) << trial;
+      EXPECT_EQ(g.share, cold.share) << trial;
+      EXPECT_EQ(g.normal, cold.normal) << trial;
+      EXPECT_EQ(g.single.point, cold.single.point) << trial;
+      EXPECT_EQ(g.single.normal, cold.single.normal) << trial;
+      EXPECT_EQ(g.single.overlap, cold.single.overlap) << trial;
+    }
+  }
+  // the cases the test is about: touching pairs, and near misses the direction bounded apart
+  // without their closest points (10137, 148 and 135 of them)
+  EXPECT_GT(touching, 5000);
+  EXPECT_GT(bounded_apart, 100);
+  EXPECT_GT(turned_bounded_apart, 50);
+}
+
 // ---- floe_barrier_contact ----
 
 TEST(NarrowPhaseBarrier, SinglePoint) {
