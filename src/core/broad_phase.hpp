@@ -17,6 +17,11 @@ struct CandidatePair {
   std::uint32_t listed = 0;  // the pair's place in the neighbour list (core/neighbour_list.hpp)
 };
 
+// std::round(x) to the bit, without the library call for |x| < 0.5: the turns of the period
+// to the nearest image, -width round(dy / width), are zero for nearly every pair (SSE2 has no
+// rounding instruction, and the call was 2% of a sphere layer's step)
+inline double image_turns(double x) { return std::abs(x) < 0.5 ? std::copysign(0.0, x) : std::round(x); }
+
 class BroadPhase {
  public:
   // reach: centre distance below which two floes may touch (sum of outer radii), m;

@@ -52,7 +52,7 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
   for (std::size_t k = first; k < last; ++k) {
     const CandidatePair& c = listed_[k];
     const Vec3 d = positions[c.b] - positions[c.a];
-    const double shift = -width_ * std::round(d.y() / width_);
+    const double shift = -width_ * image_turns(d.y() / width_);
     const double dy = d.y() + shift;
     if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
       out.push_back({c.a, c.b, shift, static_cast<std::uint32_t>(k)});

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "scene_builders.hpp"
@@ -68,6 +71,25 @@ TEST(BroadPhase, FloesStraddlingTheSeamCollideAsWithoutIt) {
   // the same up to the round-off of coordinates near 0 instead of near 4 m
   EXPECT_NEAR(across[0], inside[0], 1e-12);
   EXPECT_NEAR(across[1], inside[1], 1e-12);
+}
+
+TEST(BroadPhase, ImageTurnsIsStdRoundToTheBit) {
+  // the sign of a zero included: the shift it makes is added to positions
+  auto same_bits = [](double x) {
+    const double a = image_turns(x), b = std::round(x);
+    return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+  };
+  const double edge = std::nextafter(0.5, 0.0);
+  for (double x : {0.0, -0.0, 0.3, -0.3, edge, -edge, 0.5, -0.5, 0.7, -0.7, 1.0, -1.0, 1.5, -1.5, 2.5, -2.5,
+                   1e-300, -1e-300, 1e300, -1e300, std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::quiet_NaN()})
+    EXPECT_TRUE(same_bits(x)) << x;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = u(rng);
+    ASSERT_TRUE(same_bits(x)) << x;
+  }
 }
 
 }  // namespace
