@@ -28,40 +28,39 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
       neighbours_(2.0 * shape.outer_radius(), width, skin_fraction * 2.0 * shape.outer_radius()) {}
 
 void ContactStage::find_contacts(const FloeArrays& floes) {
-  neighbours_.find_pairs(floes.position, floes.id, candidates_);
-  const std::size_t nc = candidates_.size();
+  neighbours_.update(floes.position, floes.id);
   if (neighbours_.rebuilds() != separation_list_) {
     separation_.assign(neighbours_.listed_count(), Vec3::Zero());
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
 
-  // one block per thread, cut between floes. Each candidate is on its own, so where the cuts
-  // fall cannot change the result, only how evenly the threads are loaded: the cuts follow
-  // the time each block took to find and evaluate at the last step (a pile's pairs cost
-  // several times the others, and sit unevenly among the slots)
-  const std::size_t nb = nc >= parallel_min_floes ? static_cast<std::size_t>(std::max(1, max_threads())) : 1;
+  // one block of floes per thread: its thread filters the neighbour list's pairs of those
+  // floes and finds their contacts. Each pair is on its own, so where the cuts fall cannot
+  // change the result, only how evenly the threads are loaded: the cuts follow the time each
+  // block took to find and evaluate at the last step (a pile's pairs cost several times the
+  // others, and sit unevenly among the slots)
+  const std::size_t nb =
+      neighbours_.listed_count() >= parallel_min_floes ? static_cast<std::size_t>(std::max(1, max_threads())) : 1;
   balance_blocks(nb);
   blocks_.resize(nb);
+  block_candidates_.resize(nb);
   block_floes_.assign(nb + 1, n);
-  block_candidates_.assign(nb + 1, nc);
   block_floes_[0] = 0;
-  block_candidates_[0] = 0;
-  for (std::size_t t = 1; t < nb; ++t) {
-    std::size_t k = std::max(static_cast<std::size_t>(block_share_[t] * static_cast<double>(nc)), block_candidates_[t - 1]);
-    k = std::min(k, nc);
-    while (k > 0 && k < nc && candidates_[k].a == candidates_[k - 1].a) ++k;
-    block_candidates_[t] = k;
-    block_floes_[t] = k < nc ? std::max(candidates_[k].a, block_floes_[t - 1]) : n;
-  }
+  for (std::size_t t = 1; t < nb; ++t)
+    block_floes_[t] = std::clamp(static_cast<std::uint32_t>(block_share_[t] * static_cast<double>(n)), block_floes_[t - 1], n);
+  auto find = [&](std::size_t t) {
+    neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t]);
+    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t], blocks_[t]);
+  };
   if (nb == 1) {
-    find_block(floes, 0, n, 0, nc, blocks_[0]);
+    find(0);
     return;
   }
 #pragma omp parallel num_threads(static_cast<int>(nb))
   for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
     const auto t0 = std::chrono::steady_clock::now();
-    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t], block_candidates_[t + 1], blocks_[t]);
+    find(t);
     block_seconds_[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 }
@@ -77,7 +76,7 @@ void ContactStage::balance_blocks(std::size_t nb) {
   double total = 0.0;
   for (double s : block_seconds_) total += s;
   if (!(total > 0.0)) return;
-  // the time per candidate taken as even within each block: new cuts where the running time
+  // the time per floe taken as even within each block: new cuts where the running time
   // reaches total t / nb, half way from the old cuts (a block's time wobbles from step to step)
   const std::vector<double>& share = block_share_;
   std::vector<double>& next = block_next_share_;
@@ -95,13 +94,14 @@ void ContactStage::balance_blocks(std::size_t nb) {
 }
 
 void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
-                              std::size_t begin, std::size_t end, std::vector<Active>& out) {
+                              const std::vector<CandidatePair>& candidates, std::vector<Active>& out) {
   out.clear();
-  std::size_t k = begin;
+  std::size_t k = 0;
+  const std::size_t end = candidates.size();
   // in slot order: a's floe contacts (sorted by b), then a's barrier contact
   for (std::uint32_t a = first; a < last; ++a) {
-    for (; k < end && candidates_[k].a == a; ++k) {
-      const CandidatePair& p = candidates_[k];
+    for (; k < end && candidates[k].a == a; ++k) {
+      const CandidatePair& p = candidates[k];
       if (floes.fixed[p.a] && floes.fixed[p.b]) continue;
       const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
       const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),

@@ -121,9 +121,10 @@ class ContactStage {
   // next one is usually just after it)
   void evaluate_contact(Active& c, const FloeArrays& floes, const std::vector<Vec3>& velocity,
                         const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint);
-  // the contacts of floes [first, last) of candidates [begin, end) into out, in slot order
-  void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last, std::size_t begin,
-                  std::size_t end, std::vector<Active>& out);
+  // the contacts of floes [first, last), whose candidate pairs (in order) are given, into out,
+  // in slot order
+  void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
+                  const std::vector<CandidatePair>& candidates, std::vector<Active>& out);
   // the cuts between nb blocks, from the last step's times
   void balance_blocks(std::size_t nb);
   // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
@@ -141,18 +142,17 @@ class ContactStage {
   std::optional<double> barrier_x_;
   double parallel_cos_;
   NeighbourList neighbours_;
-  std::vector<CandidatePair> candidates_;
   // This step's contacts in blocks, one per thread: block t holds the contacts of the floes
-  // in slots [block_floes_[t], block_floes_[t + 1]), found from candidates [block_candidates_[t],
-  // block_candidates_[t + 1]), in slot order, so that the blocks in turn are all contacts in
-  // order. A thread finds and evaluates its own block: the two cores of a machine may share
-  // no cache (on the 2-core machine a cache line takes ~250 ns from one to the other), and
-  // handing contacts out in chunks to whichever thread came free moved most of them across
-  // twice a step.
+  // in slots [block_floes_[t], block_floes_[t + 1]), found from their candidate pairs
+  // (block_candidates_[t]), in slot order, so that the blocks in turn are all contacts in
+  // order. A thread filters, finds and evaluates its own block: the two cores of a machine may
+  // share no cache (on the 2-core machine a cache line takes ~250 ns from one to the other),
+  // and handing contacts out in chunks to whichever thread came free moved most of them
+  // across twice a step.
   std::vector<std::vector<Active>> blocks_;
   std::vector<std::uint32_t> block_floes_;
-  std::vector<std::size_t> block_candidates_;
-  std::vector<double> block_share_;    // the cuts, as shares of the candidates (nb + 1)
+  std::vector<std::vector<CandidatePair>> block_candidates_;
+  std::vector<double> block_share_;    // the cuts, as shares of the floes (nb + 1)
   std::vector<double> block_seconds_;  // what each block took to find and evaluate, s
   std::vector<double> block_next_share_;
   std::vector<ContactRecord> history_, next_history_;

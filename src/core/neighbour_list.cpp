@@ -59,9 +59,23 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
   }
 }
 
+void NeighbourList::update(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) {
+  if (must_rebuild(positions, ids)) rebuild(positions, ids);
+}
+
+void NeighbourList::pairs_of_floes(const std::vector<Vec3>& positions, std::uint32_t first,
+                                   std::uint32_t last, std::vector<CandidatePair>& out) const {
+  // the list is sorted by (a, b)
+  auto by_a = [](const CandidatePair& c, std::uint32_t a) { return c.a < a; };
+  const auto begin = std::lower_bound(listed_.begin(), listed_.end(), first, by_a);
+  const auto end = std::lower_bound(begin, listed_.end(), last, by_a);
+  out.clear();
+  filter(positions, static_cast<std::size_t>(begin - listed_.begin()), static_cast<std::size_t>(end - listed_.begin()), out);
+}
+
 void NeighbourList::find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
                                std::vector<CandidatePair>& pairs) {
-  if (must_rebuild(positions, ids)) rebuild(positions, ids);
+  update(positions, ids);
   pairs.clear();
   const std::size_t m = listed_.size();
   const int threads = positions.size() >= parallel_min_floes ? max_threads() : 1;

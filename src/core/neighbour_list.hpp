@@ -24,6 +24,13 @@ class NeighbourList {
   void find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
                   std::vector<CandidatePair>& pairs);
 
+  // the same in two parts, for callers that split the floes among threads: rebuild the list
+  // if it is due, then (on any thread, concurrently) the pairs whose first floe is in slots
+  // [first, last), in order; over consecutive slot ranges they join into find_pairs' list
+  void update(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids);
+  void pairs_of_floes(const std::vector<Vec3>& positions, std::uint32_t first, std::uint32_t last,
+                      std::vector<CandidatePair>& out) const;
+
   double reach() const { return reach_; }
   double skin() const { return skin_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
