@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -60,6 +61,19 @@ TEST(NeighbourList, ReturnsTheGridsPairsAtEveryStepOfARandomWalk) {
     list.find_pairs(p, ids, got);
     grid.find_pairs(p, want);
     expect_same_pairs(got, want, s);
+    // the same pairs, floe range by floe range, as the contact blocks ask for them: joined,
+    // the whole list again, each pair at the same place in the list
+    const auto n = static_cast<std::uint32_t>(p.size());
+    const std::uint32_t cuts[] = {0, static_cast<std::uint32_t>(s) % n, std::min(n, static_cast<std::uint32_t>(s) % n + 37), n};
+    std::vector<CandidatePair> joined, part;
+    for (int r = 0; r < 3; ++r) {
+      list.pairs_of_floes(p, cuts[r], cuts[r + 1], part);
+      for (const CandidatePair& c : part) EXPECT_TRUE(c.a >= cuts[r] && c.a < cuts[r + 1]) << "step " << s;
+      joined.insert(joined.end(), part.begin(), part.end());
+    }
+    expect_same_pairs(joined, got, s);
+    for (std::size_t k = 0; k < joined.size() && k < got.size(); ++k)
+      EXPECT_EQ(joined[k].listed, got[k].listed) << "step " << s << " pair " << k;
   }
   // each floe wanders ~0.0023 m a step per axis: the farthest of 500 needs tens of steps to
   // cover half the skin (0.05 m), so most steps reuse the list
