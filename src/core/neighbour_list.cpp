@@ -75,24 +75,10 @@ void NeighbourList::pairs_of_floes(const std::vector<Vec3>& positions, std::uint
 
 void NeighbourList::find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
                                std::vector<CandidatePair>& pairs) {
+  // one thread: the stepping code filters per block of floes (pairs_of_floes) instead
   update(positions, ids);
   pairs.clear();
-  const std::size_t m = listed_.size();
-  const int threads = positions.size() >= parallel_min_floes ? max_threads() : 1;
-  if (threads <= 1) {
-    filter(positions, 0, m, pairs);
-    return;
-  }
-  // consecutive blocks of the list, each filtered on its own and joined in order
-  if (static_cast<int>(per_thread_.size()) < threads) per_thread_.resize(threads);
-  for (auto& out : per_thread_) out.clear();  // OpenMP may start fewer threads than asked
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = thread_index();
-    const int nt = thread_count();
-    filter(positions, m * t / nt, m * (t + 1) / nt, per_thread_[t]);
-  }
-  for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].begin(), per_thread_[t].end());
+  filter(positions, 0, listed_.size(), pairs);
 }
 
 }  // namespace pancake

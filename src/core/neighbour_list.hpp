@@ -20,7 +20,8 @@ class NeighbourList {
   NeighbourList(double reach, double width, double skin);
 
   // pairs (a < b) within reach, sorted by (a, b), with the nearest periodic image; ids name
-  // the floe in each slot, so that a change of the floes present rebuilds the list
+  // the floe in each slot, so that a change of the floes present rebuilds the list (filtered
+  // on the calling thread; the stepping code uses update and pairs_of_floes per thread)
   void find_pairs(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids,
                   std::vector<CandidatePair>& pairs);
 
@@ -50,7 +51,6 @@ class NeighbourList {
   std::vector<CandidatePair> listed_;   // pairs within reach + skin at the last rebuild
   std::vector<Vec3> reference_;         // positions at the last rebuild
   std::vector<std::uint32_t> ids_;      // floes at the last rebuild
-  std::vector<std::vector<CandidatePair>> per_thread_;
   std::uint64_t rebuilds_ = 0;
 };
 
