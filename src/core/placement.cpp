@@ -93,6 +93,12 @@ std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
         << " floes before the layer jammed; use a lower concentration";
     throw InputError(msg.str());
   }
+  // in order along the domain: the floes' slots (and ids) then follow space, so that the
+  // per-pair loops, which run in slot order, find a floe's neighbours near it in memory;
+  // inflow appends its floes at the other end in time order, which keeps that order roughly
+  std::sort(out.begin(), out.end(), [](const Vec3& a, const Vec3& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   return out;
 }
 

@@ -14,7 +14,8 @@ namespace pancake {
 // already placed; deterministic in run.seed. With [water] the floes float at their
 // equilibrium height under the wave's surface at t = 0, else their centres are at z = 0.
 // Random sequential addition on a grid: 50% (near the 54.7% jamming limit) in the paper's
-// 600 m x 8.75 m domain takes a few hundredths of a second.
+// 600 m x 8.75 m domain takes a few hundredths of a second. Returned in order of x (then y),
+// so that the ids the world gives them in this order follow the domain.
 std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
                                const std::vector<Vec3>& existing);
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "core/broad_phase.hpp"
@@ -50,6 +51,24 @@ TEST(Placement, SameSeedSameLayerOtherSeedOtherLayer) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
   EXPECT_NE(a[0], c[0]);
+}
+
+TEST(Placement, LayerFollowsTheDomainSoNeighboursAreNearInMemory) {
+  const Scene s = paper_layer(0.5);
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const std::vector<Vec3> layer = random_layer(s, shape, {});
+  EXPECT_TRUE(std::is_sorted(layer.begin(), layer.end(),
+                             [](const Vec3& a, const Vec3& b) { return a.x() < b.x(); }));
+  // pairs within 1.5 diameters: a 1 m slice of the 8.75 m strip at 50% holds 5.6 floes, so
+  // partners are about 1.5 x 5.6 = 8 slots apart, at most twice that where a slice happens to
+  // be full; in the order of placement they would be thousands of slots apart
+  BroadPhase bp(1.5 * 2.0 * shape.outer_radius(), 8.75);
+  std::vector<CandidatePair> pairs;
+  bp.find_pairs(layer, pairs);
+  ASSERT_GT(pairs.size(), layer.size());
+  std::uint32_t widest = 0;
+  for (const CandidatePair& p : pairs) widest = std::max(widest, p.b - p.a);
+  EXPECT_LE(widest, 30u) << "of " << layer.size() << " floes";
 }
 
 TEST(Placement, FloatsWhereBuoyancyCarriesTheWeight) {
