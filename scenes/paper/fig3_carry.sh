@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Carries the full-length Figure 3 sweep (runs/fig3, hours of running) from one working
+# machine to the next through the repository, for machines that keep nothing but what is
+# committed. The runs themselves stay in runs/ (ignored); what travels is, per height, what
+# `sweep --resume` needs to continue it with the same bits, or, once the height is complete, the
+# data its plot is made from.
+#
+# usage: scenes/paper/fig3_carry.sh save    [RUNS] [CARRY]
+#        scenes/paper/fig3_carry.sh restore [RUNS] [CARRY]
+#   defaults: RUNS = runs/fig3, CARRY = media/fig3-runs
+#
+# save:    (with the sweep's runs paused, kill -STOP, or stopped, so that each height's files
+#          are from one checkpoint) for each RUNS/waves.height=H: run.json and series.csv, then the checkpoint
+#          (checkpoint/state.bin, gzipped) while the run is not complete, or profile.csv
+#          (gzipped) once it is. The commit whose binary runs the sweep goes in CARRY/BINARY
+#          (from RUNS/../bin/pancake-COMMIT). Commit CARRY afterwards.
+# restore: the reverse, into RUNS, and builds the sweep's binary from the commit in
+#          CARRY/BINARY (a git worktree in /tmp, the pancake target only) into
+#          RUNS/../bin/pancake-COMMIT when it is missing. Then continue with
+#          RUNS/../bin/pancake-COMMIT sweep scenes/paper/fig3-H3.5.toml \
+#            --vary waves.height=3,3.5,4,4.5,5 -o RUNS -j 2 --threads 1 --resume
+# The snapshots (VTK, CSV) do not travel: a restored run's earlier frames are gone, its force
+# series and thickness profiles are whole.
+set -euo pipefail
+
+mode="${1:-}"
+runs="${2:-runs/fig3}"
+carry="${3:-media/fig3-runs}"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+cd "$root"
+
+status_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1])).get('status',''))" "$1"; }
+
+case "$mode" in
+  save)
+    [[ -d "$runs" ]] || { echo "fig3_carry.sh: no sweep at $runs" >&2; exit 2; }
+    bin="$(ls "$(dirname "$runs")"/bin/pancake-* 2>/dev/null | head -1 || true)"
+    [[ -n "$bin" ]] || { echo "fig3_carry.sh: no $(dirname "$runs")/bin/pancake-COMMIT: which binary runs the sweep?" >&2; exit 2; }
+    mkdir -p "$carry"
+    echo "${bin##*/pancake-}" > "$carry/BINARY"
+    for d in "$runs"/waves.height=*; do
+      [[ -f "$d/run.json" ]] || continue
+      name="$(basename "$d")"
+      out="$carry/$name"
+      if [[ "$(status_of "$d/run.json")" != completed && ! -f "$d/checkpoint/state.bin" ]]; then
+        echo "skipped $name: no checkpoint yet (it starts over after a restore)"
+        continue
+      fi
+      rm -rf "$out.new" && mkdir -p "$out.new"
+      cp "$d/run.json" "$out.new/"
+      [[ -f "$d/series.csv" ]] && cp "$d/series.csv" "$out.new/"
+      if [[ "$(status_of "$d/run.json")" == completed ]]; then
+        [[ -f "$d/profile.csv" ]] && gzip -9 -c "$d/profile.csv" > "$out.new/profile.csv.gz"
+      else
+        gzip -9 -c "$d/checkpoint/state.bin" > "$out.new/state.bin.gz"
+      fi
+      rm -rf "$out" && mv "$out.new" "$out"
+      echo "saved $name ($(status_of "$d/run.json"), $(du -sh "$out" | cut -f1))"
+    done
+    ;;
+  restore)
+    [[ -f "$carry/BINARY" ]] || { echo "fig3_carry.sh: nothing carried in $carry" >&2; exit 2; }
+    commit="$(cat "$carry/BINARY")"
+    bin="$(dirname "$runs")/bin/pancake-$commit"
+    if [[ ! -x "$bin" ]]; then
+      src="/tmp/pancake-sweep-$commit"
+      [[ -d "$src" ]] || git worktree add --detach "$src" "$commit"
+      cmake -S "$src" -B "$src/build" >/dev/null
+      cmake --build "$src/build" -j"$(nproc)" --target pancake
+      mkdir -p "$(dirname "$bin")"
+      cp "$src/build/pancake" "$bin"
+    fi
+    for c in "$carry"/waves.height=*; do
+      name="$(basename "$c")"
+      d="$runs/$name"
+      if [[ -e "$d/run.json" ]]; then echo "kept $d (already there)"; continue; fi
+      mkdir -p "$d"
+      cp "$c/run.json" "$d/"
+      [[ -f "$c/series.csv" ]] && cp "$c/series.csv" "$d/"
+      [[ -f "$c/profile.csv.gz" ]] && gunzip -c "$c/profile.csv.gz" > "$d/profile.csv"
+      if [[ -f "$c/state.bin.gz" ]]; then
+        mkdir -p "$d/checkpoint"
+        gunzip -c "$c/state.bin.gz" > "$d/checkpoint/state.bin"
+      fi
+      echo "restored $d ($(status_of "$d/run.json"))"
+    done
+    echo "continue with: $bin sweep scenes/paper/fig3-H3.5.toml --vary waves.height=3,3.5,4,4.5,5 -o $runs -j 2 --threads 1 --resume"
+    ;;
+  *)
+    sed -n '2,22p' "$0"
+    exit 2
+    ;;
+esac
