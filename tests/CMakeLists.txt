@@ -51,6 +51,13 @@ else()
   message(STATUS "python3 not found: the test of scenes/paper/pile_law.py is left out")
 endif()
 
+# the script that carries the full-length Figure 3 sweep between machines
+# (scenes/paper/fig3_carry.sh): saved, restored and resumed, the same bytes
+add_test(NAME Fig3Carry.SavedRestoredAndResumedSweepEndsWithTheSameBytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper/fig3_carry_test.sh $<TARGET_FILE:pancake>
+                 ${CMAKE_SOURCE_DIR}/scenes/paper/fig3_carry.sh ${CMAKE_SOURCE_DIR}/scenes/paper/short-H3.5.toml)
+set_tests_properties(Fig3Carry.SavedRestoredAndResumedSweepEndsWithTheSameBytes PROPERTIES LABELS paper)
+
 # micro-benchmarks: built with the rest, run by hand (never as tests)
 file(GLOB PANCAKE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
 if(PANCAKE_BENCH_SOURCES)

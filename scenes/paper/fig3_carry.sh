@@ -29,7 +29,8 @@ carry="${3:-media/fig3-runs}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
 
-status_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1])).get('status',''))" "$1"; }
+# "status" of a run.json ("running", "completed", "failed: ...")
+status_of() { sed -n 's/^ *"status": "\([^"]*\)".*/\1/p' "$1" | head -1; }
 
 case "$mode" in
   save)
