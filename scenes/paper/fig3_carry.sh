@@ -31,6 +31,8 @@ cd "$root"
 
 # "status" of a run.json ("running", "completed", "failed: ...")
 status_of() { sed -n 's/^ *"status": "\([^"]*\)".*/\1/p' "$1" | head -1; }
+# a top-level number of a run.json ("sim_time", "wall_seconds", ...)
+number_of() { sed -n "s/^  \"$2\": \([-0-9.eE+]*\),*$/\1/p" "$1" | head -1; }
 
 case "$mode" in
   save)
@@ -58,6 +60,23 @@ case "$mode" in
       rm -rf "$out" && mv "$out.new" "$out"
       echo "saved $name ($(status_of "$d/run.json"), $(du -sh "$out" | cut -f1))"
     done
+    # where each height stood, for whoever opens the folder
+    {
+      echo "# The full-length Figure 3 sweep, carried between machines"
+      echo
+      echo "Written by \`scenes/paper/fig3_carry.sh save\` on $(date -u '+%Y-%m-%d %H:%M UTC'); the sweep runs the"
+      echo "binary of commit $(cat "$carry/BINARY"). Restore and continue with \`scenes/paper/fig3_carry.sh restore\`"
+      echo "(see the script's header and the main README, *Figure 3 at full length*)."
+      echo
+      echo "| height | status | simulated | floes | wall time so far |"
+      echo "| --- | --- | --- | --- | --- |"
+      for c in "$carry"/waves.height=*; do
+        j="$c/run.json"
+        awk -v h="${c##*=}" -v st="$(status_of "$j")" -v t="$(number_of "$j" sim_time)" -v d="$(number_of "$j" duration)" \
+            -v f="$(number_of "$j" floes)" -v w="$(number_of "$j" wall_seconds)" \
+          'BEGIN { printf "| %s m | %s | %.0f of %.0f s | %s | %.1f h |\n", h, st, t, d, f, w / 3600 }'
+      done
+    } > "$carry/README.md"
     ;;
   restore)
     [[ -f "$carry/BINARY" ]] || { echo "fig3_carry.sh: nothing carried in $carry" >&2; exit 2; }
