@@ -74,7 +74,7 @@ case "$mode" in
         j="$c/run.json"
         awk -v h="${c##*=}" -v st="$(status_of "$j")" -v t="$(number_of "$j" sim_time)" -v d="$(number_of "$j" duration)" \
             -v f="$(number_of "$j" floes)" -v w="$(number_of "$j" wall_seconds)" \
-          'BEGIN { printf "| %s m | %s | %.0f of %.0f s | %s | %.1f h |\n", h, st, t, d, f, w / 3600 }'
+          'BEGIN { printf "| %s m | %s | %.1f of %.1f s | %s | %.2f h |\n", h, st, t, d, f, w / 3600 }'
       done
     } > "$carry/README.md"
     ;;

@@ -26,6 +26,8 @@ sed -i 's/"status": "completed"/"status": "running"/' "$t/a/fig3/waves.height=4/
 [[ -f "$t/carry/waves.height=3/profile.csv.gz" && ! -e "$t/carry/waves.height=3/state.bin.gz" ]] \
   || fail "a completed height should carry its profile and no checkpoint"
 [[ -f "$t/carry/waves.height=4/state.bin.gz" ]] || fail "a running height should carry its checkpoint"
+grep -q "^| 3 m | completed | 0.5 of 0.5 s |" "$t/carry/README.md" && grep -q "^| 4 m | running | 0.5 of 0.5 s |" "$t/carry/README.md" \
+  || fail "the carried README should say where each height stands: $(cat "$t/carry/README.md")"
 
 # restored on "another machine" (the binary already built there), then resumed
 mkdir -p "$t/b/bin" && cp "$pancake" "$t/b/bin/pancake-test"
