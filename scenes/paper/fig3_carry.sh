@@ -107,7 +107,7 @@ case "$mode" in
     echo "continue with: $bin sweep scenes/paper/fig3-H3.5.toml --vary waves.height=3,3.5,4,4.5,5 -o $runs -j 2 --threads 1 --resume"
     ;;
   *)
-    sed -n '2,22p' "$0"
+    sed -n '2,23p' "$0"
     exit 2
     ;;
 esac
