@@ -45,20 +45,21 @@ case "$mode" in
       [[ -f "$d/run.json" ]] || continue
       name="$(basename "$d")"
       out="$carry/$name"
-      if [[ "$(status_of "$d/run.json")" != completed && ! -f "$d/checkpoint/state.bin" ]]; then
+      status="$(status_of "$d/run.json")"
+      if [[ "$status" != completed && ! -f "$d/checkpoint/state.bin" ]]; then
         echo "skipped $name: no checkpoint yet (it starts over after a restore)"
         continue
       fi
       rm -rf "$out.new" && mkdir -p "$out.new"
       cp "$d/run.json" "$out.new/"
       [[ -f "$d/series.csv" ]] && cp "$d/series.csv" "$out.new/"
-      if [[ "$(status_of "$d/run.json")" == completed ]]; then
+      if [[ "$status" == completed ]]; then
         [[ -f "$d/profile.csv" ]] && gzip -9 -c "$d/profile.csv" > "$out.new/profile.csv.gz"
       else
         gzip -9 -c "$d/checkpoint/state.bin" > "$out.new/state.bin.gz"
       fi
       rm -rf "$out" && mv "$out.new" "$out"
-      echo "saved $name ($(status_of "$d/run.json"), $(du -sh "$out" | cut -f1))"
+      echo "saved $name ($status, $(du -sh "$out" | cut -f1))"
     done
     # where each height stood, for whoever opens the folder
     {
