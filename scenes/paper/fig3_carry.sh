@@ -37,8 +37,11 @@ number_of() { sed -n "s/^  \"$2\": \([-0-9.eE+]*\),*$/\1/p" "$1" | head -1; }
 case "$mode" in
   save)
     [[ -d "$runs" ]] || { echo "fig3_carry.sh: no sweep at $runs" >&2; exit 2; }
-    bin="$(ls "$(dirname "$runs")"/bin/pancake-* 2>/dev/null | head -1 || true)"
-    [[ -n "$bin" ]] || { echo "fig3_carry.sh: no $(dirname "$runs")/bin/pancake-COMMIT: which binary runs the sweep?" >&2; exit 2; }
+    bins=("$(dirname "$runs")"/bin/pancake-*)
+    [[ -e "${bins[0]}" ]] || { echo "fig3_carry.sh: no $(dirname "$runs")/bin/pancake-COMMIT: which binary runs the sweep?" >&2; exit 2; }
+    # the checkpoints continue with the same bits only on the binary that wrote them
+    ((${#bins[@]} == 1)) || { echo "fig3_carry.sh: more than one binary in $(dirname "$runs")/bin (${bins[*]##*/}): keep only the one that runs the sweep" >&2; exit 2; }
+    bin="${bins[0]}"
     mkdir -p "$carry"
     echo "${bin##*/pancake-}" > "$carry/BINARY"
     for d in "$runs"/waves.height=*; do

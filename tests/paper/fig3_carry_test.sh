@@ -44,6 +44,11 @@ cmp -s "$t/ref/fig3/waves.height=3/profile.csv" "$t/b/fig3/waves.height=3/profil
   || fail "H=3: the carried profile differs"
 grep -q '"status": "completed"' "$t/b/fig3/waves.height=4/run.json" || fail "H=4 did not complete after the restore"
 
+# two binaries beside the sweep: which one wrote the checkpoints is unclear, so save refuses
+cp "$pancake" "$t/a/bin/pancake-other"
+if "$carry_sh" save "$t/a/fig3" "$t/carry2" 2>"$t/err"; then fail "save with two binaries should fail"; fi
+grep -q "more than one binary" "$t/err" || fail "unclear error: $(cat "$t/err")"
+
 # nothing to restore from is an error that says so
 if "$carry_sh" restore "$t/c/fig3" "$t/nothing" 2>"$t/err"; then fail "restore from an empty carry should fail"; fi
 grep -q "nothing carried" "$t/err" || fail "unclear error: $(cat "$t/err")"
