@@ -5,8 +5,13 @@
 # the same steps, alternating, several times. Prints particle-steps per second for both and
 # their ratio (medians), and writes the per-run figures as CSV.
 #
-# usage: tests/bench/lammps/compare.sh [-b PANCAKE] [-n SPHERES] [-s STEPS] [-r RUNS] [-w WORKDIR] [-o CSV]
+# usage: tests/bench/lammps/compare.sh [-b PANCAKE] [-n SPHERES] [-s STEPS] [-r RUNS] [-w WORKDIR] [-o CSV] [-c CPU]
 #   defaults: -b build/pancake -n 4000 -s 2000 -r 5 -w /tmp/pancake-lammps -o WORKDIR/lammps.csv
+#   -c: the CPU both codes run on (taskset), by default the lowest this shell may use; "none"
+#       leaves the placement to the scheduler. One CPU for both matters on a virtual machine:
+#       on the 2-core one this was measured on, either code ran 40% slower on CPU 1 than on
+#       CPU 0, whichever build it was, so unpinned runs that land on different CPUs compare
+#       the CPUs, not the codes.
 #
 # Two rates per code, both counting only the stepping loop:
 #   wall: pancake's run.json wall_seconds (the run loop, with its first snapshot), LAMMPS's
@@ -31,7 +36,8 @@ steps=2000
 runs=5
 work=/tmp/pancake-lammps
 csv=""
-while getopts "b:n:s:r:w:o:h" opt; do
+pin_cpu=""
+while getopts "b:n:s:r:w:o:c:h" opt; do
   case "$opt" in
     b) pancake="$OPTARG" ;;
     n) n="$OPTARG" ;;
@@ -39,7 +45,8 @@ while getopts "b:n:s:r:w:o:h" opt; do
     r) runs="$OPTARG" ;;
     w) work="$OPTARG" ;;
     o) csv="$OPTARG" ;;
-    *) sed -n '2,12p' "$0"; exit 2 ;;
+    c) pin_cpu="$OPTARG" ;;
+    *) sed -n '2,17p' "$0"; exit 2 ;;
   esac
 done
 [[ -x "$pancake" ]] || { echo "compare.sh: no pancake binary at $pancake (build it, or pass -b)" >&2; exit 2; }
@@ -49,6 +56,15 @@ work="$(cd "$work" && pwd)"
 [[ -n "$csv" ]] || csv="$work/lammps.csv"
 mkdir -p "$(dirname "$csv")"
 csv="$(cd "$(dirname "$csv")" && pwd)/$(basename "$csv")"
+
+# both codes on one CPU
+[[ -n "$pin_cpu" ]] || pin_cpu="$(python3 -c 'import os; print(min(os.sched_getaffinity(0)))')"
+pin=()
+if [[ "$pin_cpu" != none ]]; then
+  command -v taskset >/dev/null 2>&1 || { echo "compare.sh: taskset (util-linux) is missing; pass -c none to run unpinned" >&2; exit 2; }
+  taskset -c "$pin_cpu" true 2>/dev/null || { echo "compare.sh: cannot run on CPU $pin_cpu (-c): this shell may use $(python3 -c 'import os; print(sorted(os.sched_getaffinity(0)))')" >&2; exit 2; }
+  pin=(taskset -c "$pin_cpu")
+fi
 
 # LAMMPS from Debian's packages when missing
 if ! command -v lmp >/dev/null 2>&1; then
@@ -80,6 +96,7 @@ check="$("$pancake" check "$work/probe.toml")"
 zeta="$(awk '/damping ratio/ {print $3}' <<<"$check")"
 dt="$(awk '/^time step/ {print $3}' <<<"$check")"
 mass="$(awk '/^  mass/ {print $2}' <<<"$check")"
+echo "both codes on CPU $pin_cpu (-c)"
 echo "sphere: mass $mass kg (pancake check), damping ratio $zeta, time step $dt s (pancake's automatic: 1/50 contact period)"
 
 python3 "$here/gen.py" "$work/case" --n "$n" --steps "$steps" --dt "$dt" --zeta "$zeta"
@@ -90,7 +107,7 @@ export OMP_NUM_THREADS=1
 run_pancake() {  # $1: steps
   local duration
   duration="$(python3 -c "print(repr($1 * $dt))")"
-  python3 "$here/cputime.py" cpu.txt "$pancake" run spheres.toml -o out --force --threads 1 -q \
+  python3 "$here/cputime.py" cpu.txt "${pin[@]}" "$pancake" run spheres.toml -o out --force --threads 1 -q \
     --set run.duration="$duration" --set output.series_interval="$duration" >/dev/null
   local wall cpu ke
   wall="$(python3 -c "import json; print(json.load(open('out/run.json'))['wall_seconds'])")"
@@ -99,7 +116,7 @@ run_pancake() {  # $1: steps
   echo "$wall $cpu $ke"
 }
 run_lammps() {  # $1: steps
-  python3 "$here/cputime.py" cpu.txt lmp -in in.spheres -var steps "$1" -log none -nocite -screen lammps.out >/dev/null
+  python3 "$here/cputime.py" cpu.txt "${pin[@]}" lmp -in in.spheres -var steps "$1" -log none -nocite -screen lammps.out >/dev/null
   local wall cpu ke
   wall="$(awk '/^Loop time of/ {print $4}' lammps.out)"
   cpu="$(cat cpu.txt)"
