@@ -28,7 +28,7 @@ CommandAction add_run_command(CLI::App& cli) {
   sub->add_option("SCENE", opt->scene, "scene file (TOML, see the README for every key)")->required();
   sub->add_option("-o,--output", opt->out, "output folder; refused when not empty unless --force or --resume")->required();
   sub->add_option("--set", opt->overrides, "override a scene key, e.g. --set waves.height=4.5 (repeatable)");
-  sub->add_option("--threads", opt->threads, "worker threads (0: all cores); results do not depend on it")
+  sub->add_option("--threads", opt->threads, "worker threads (0: automatic, the count that steps fastest now among all the usable cores and their halves, tried again every ~15 s); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--resume", opt->resume, "continue from the output folder's last checkpoint");
   sub->add_flag("--force", opt->force, "delete the output folder's contents and start over");

@@ -8,7 +8,6 @@
 #include <iterator>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -16,6 +15,7 @@
 
 #include "app/commands.hpp"
 #include "app/progress.hpp"
+#include "app/thread_tuner.hpp"
 #include "core/errors.hpp"
 #include "core/health.hpp"
 #include "core/world.hpp"
@@ -30,10 +30,9 @@ namespace pancake::app {
 
 namespace {
 
-int effective_threads(const Scene& scene, int requested) {
-  int n = requested >= 0 ? requested : scene.run.threads;
-  if (n <= 0) n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return n;
+// the thread count asked for: --threads, else run.threads; 0 (automatic) comes back as 0
+int requested_threads(const Scene& scene, int requested) {
+  return std::max(0, requested >= 0 ? requested : scene.run.threads);
 }
 
 void print_time_breakdown(const World& world, double wall) {
@@ -122,10 +121,20 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   }
 
   RunInfo info;
-  info.threads = effective_threads(scene, options.threads);
+  const int asked = requested_threads(scene, options.threads);
+  info.threads_automatic = asked == 0;
+  info.threads = info.threads_automatic ? usable_cpus() : asked;
+  // automatic: the tuner picks among the usable CPUs' count and its halves as the run goes
+  ThreadTuner tuner(info.threads_automatic ? info.threads : 1);
+  const int first_threads = info.threads_automatic ? tuner.threads() : info.threads;
+  auto set_threads = [](int n) {
 #ifdef _OPENMP
-  omp_set_num_threads(info.threads);
+    omp_set_num_threads(n);
+#else
+    (void)n;
 #endif
+  };
+  set_threads(first_threads);
 
   SeriesRecorder series;
   SnapshotWriter snapshots(options.out);
@@ -211,7 +220,16 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   std::string failure;
   // half a step of slack so that round-off never adds or drops the last step
   while (world.time() < scene.run.duration - 0.5 * dt) {
-    world.step();
+    if (info.threads_automatic) {
+      ++info.steps_by_threads[tuner.threads()];
+      const auto t0 = Clock::now();
+      world.step();
+      if (tuner.add_step(std::chrono::duration<double>(Clock::now() - t0).count(), world.floes().size()))
+        set_threads(tuner.threads());
+    } else {
+      world.step();
+      ++info.steps_by_threads[info.threads];
+    }
     info.floe_steps += world.floes().size();
     series.add_step(world);
     if (const ContactStepStats* c = world.contact_stats();

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/thread_tuner.hpp"
 #include "core/errors.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_info.hpp"
@@ -99,7 +100,7 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("--vary", opt->vary, "KEY=V1,V2,... e.g. waves.height=3,3.5,4,4.5,5")->required();
   sub->add_option("-o,--output", opt->out, "folder for the runs (one subfolder each)")->required();
   sub->add_option("--set", opt->sets, "override a scene key in every run, e.g. --set run.duration=60 (repeatable)");
-  sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per CPU this process may use)")->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
       ->check(CLI::PositiveNumber);
   auto* force = sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
@@ -132,7 +133,7 @@ CommandAction add_sweep_command(CLI::App& cli) {
 
     std::filesystem::create_directories(opt->out);
     const std::string exe = self_path();
-    const int jobs = opt->jobs > 0 ? opt->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = opt->jobs > 0 ? opt->jobs : usable_cpus();
     std::map<pid_t, const Variant*> running;
     std::size_t next = 0, failed = 0;
     // what each running run has simulated, from its run.json (written at each checkpoint)

@@ -33,7 +33,7 @@ struct RunConfig {
   double duration = 0.0;                // s of simulated time (required, > 0)
   std::uint64_t seed = 1;               // random seed for placement
   std::optional<double> dt;             // s; absent: chosen from the contact period
-  int threads = 0;                      // 0: all cores
+  int threads = 0;                      // 0: automatic (the run steps with the count fastest now)
   RotationScheme rotation = RotationScheme::walton_braun;
   // energy created from nowhere, relative to the energy that has flowed, past which the run
   // stops as a numerical failure (exit 3)

@@ -85,6 +85,12 @@ JsonWriter& JsonWriter::field(std::string_view k, long long value) {
   return *this;
 }
 
+JsonWriter& JsonWriter::field(std::string_view k, bool value) {
+  key(k);
+  out_ += value ? "true" : "false";
+  return *this;
+}
+
 JsonWriter& JsonWriter::field(std::string_view k, unsigned long long value) {
   key(k);
   out_ += std::to_string(value);

@@ -17,6 +17,7 @@ class JsonWriter {
   JsonWriter& field(std::string_view key, long long value);
   JsonWriter& field(std::string_view key, unsigned long long value);
   JsonWriter& field(std::string_view key, int value) { return field(key, static_cast<long long>(value)); }
+  JsonWriter& field(std::string_view key, bool value);  // true / false
   JsonWriter& field(std::string_view key, const std::vector<double>& values);
   JsonWriter& field(std::string_view key, const std::vector<std::string>& values);
   std::string str() const { return out_ + "\n"; }

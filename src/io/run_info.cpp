@@ -48,6 +48,11 @@ std::string run_json(const World& world, const RunInfo& info) {
   j.field("floe_steps_per_second",
           info.wall_seconds > 0.0 ? static_cast<double>(info.floe_steps) / info.wall_seconds : 0.0);
   j.field("threads", info.threads);
+  j.field("threads_automatic", info.threads_automatic);
+  j.begin_object("steps_by_threads");
+  for (const auto& [threads, steps] : info.steps_by_threads)
+    j.field(std::to_string(threads), static_cast<unsigned long long>(steps));
+  j.end_object();
   j.field("rotation", to_string(s.run.rotation));
   j.field("effects", s.effect_names());
   j.field("floes", static_cast<unsigned long long>(world.floes().size()));

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,9 @@ struct BarrierOverrun {
 struct RunInfo {
   std::string status = "running";  // running | completed | failed: reason
   double wall_seconds = 0.0;
-  int threads = 1;
+  int threads = 1;                // the most the run may use
+  bool threads_automatic = false;  // run.threads = 0: the count that steps fastest, tried now and then
+  std::map<int, std::uint64_t> steps_by_threads;  // since this process started the run or resumed it
   std::uint64_t floe_steps = 0;   // sum over steps of the floes present
   BarrierOverrun overrun;         // written when the scene has a barrier
 };

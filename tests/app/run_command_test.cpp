@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "app/thread_tuner.hpp"
 #include "core/floe_shape.hpp"
 #include "core/world.hpp"
 #include "scene/scene_file.hpp"
@@ -580,6 +581,31 @@ TEST(RunFolder, ThreadsOptionIsRecorded) {
   EXPECT_EQ(read_json(dir / "out" / "run.json")["threads"].number(), 2.0);
 }
 
+// run.threads = 0 (automatic): run.json says so, gives the most it may use (the CPUs this
+// process may run on), and counts the steps taken on each thread count
+TEST(RunFolder, AutomaticThreadsAreRecorded) {
+  TempDir dir("pancake-run-threads-auto");
+  const CommandResult r = run_scene(test_scene("two_floes.toml"), dir / "auto", "-q --threads 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json j = read_json(dir / "auto" / "run.json");
+  EXPECT_EQ(j["threads"].number(), static_cast<double>(pancake::app::usable_cpus()));
+  EXPECT_EQ(std::get<bool>(j["threads_automatic"].value), true);
+  double steps = 0.0;
+  for (const auto& [threads, count] : j["steps_by_threads"].object()) {
+    EXPECT_GE(std::stoi(threads), 1);
+    EXPECT_LE(std::stoi(threads), pancake::app::usable_cpus());
+    steps += count.number();
+  }
+  EXPECT_EQ(steps, j["steps"].number());
+
+  const CommandResult f = run_scene(test_scene("two_floes.toml"), dir / "fixed", "-q --threads 3");
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  const Json k = read_json(dir / "fixed" / "run.json");
+  EXPECT_EQ(std::get<bool>(k["threads_automatic"].value), false);
+  ASSERT_EQ(k["steps_by_threads"].object().size(), 1u);
+  EXPECT_EQ(k["steps_by_threads"]["3"].number(), k["steps"].number());
+}
+
 TEST(RunFolder, OverrideIsAppliedAndTheSceneHashIsTheFiles) {
   TempDir dir("pancake-run-set");
   const std::string scene = test_scene("two_floes.toml");
@@ -668,6 +694,16 @@ TEST(RunDeterminism, ShortenedPaperSceneSameBytesForOneAndTwoThreads) {
   EXPECT_EQ(a.series, b.series) << "series.csv differs between --threads 1 and --threads 2";
   EXPECT_EQ(a.index, b.index);
   EXPECT_EQ(a.final_snapshot, b.final_snapshot) << "final snapshot differs between --threads 1 and 2";
+  // automatic: on a machine with two CPUs or more, a run longer than the tuner's first window
+  // (0.5 s of stepping) has tried a second count
+  ASSERT_EQ(run_scene(scene, dir / "c", args + "0").exit_code, 0);
+  const RunFiles c = run_files(dir / "c");
+  EXPECT_EQ(a.series, c.series) << "series.csv differs between --threads 1 and --threads 0 (automatic)";
+  EXPECT_EQ(a.final_snapshot, c.final_snapshot) << "final snapshot differs between --threads 1 and automatic";
+  const Json j = read_json(dir / "c" / "run.json");
+  if (pancake::app::usable_cpus() > 1 && j["wall_seconds"].number() > 1.5) {
+    EXPECT_GE(j["steps_by_threads"].object().size(), 2u) << "the automatic run never changed its thread count";
+  }
 }
 
 TEST(RunDeterminism, SeedIsTheOnlySourceOfRandomness) {

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -261,7 +263,7 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
 // the last step's times; the forces are then summed in contact order. A pile pressed together
 // from the start (two layers, the upper one resting half on four floes of the lower, every
 // floe tilted and moving a little) must step to the same bits on any number of threads,
-// wherever the cuts fall.
+// wherever the cuts fall, and when the count changes between steps (as run.threads = 0 does).
 TEST(ContactBlocks, SameBitsForAnyThreadCount) {
 #ifndef _OPENMP
   GTEST_SKIP() << "built without OpenMP: one thread only";
@@ -286,11 +288,13 @@ TEST(ContactBlocks, SameBitsForAnyThreadCount) {
     double dissipated = 0.0, elastic = 0.0;
     std::size_t contacts = 0;
   };
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
+  // threads_at(k): the thread count for step k (an automatic run changes it between steps)
+  auto run_with = [&](const std::function<int(int)>& threads_at) {
+    omp_set_num_threads(threads_at(0));
     World w(pile());
     Result r;
     for (int k = 0; k < 150; ++k) {
+      omp_set_num_threads(threads_at(k));
       w.step();
       r.contacts = std::max(r.contacts, w.contact_stats()->contacts);
     }
@@ -302,14 +306,17 @@ TEST(ContactBlocks, SameBitsForAnyThreadCount) {
     r.elastic = w.contact_stats()->elastic_energy;
     return r;
   };
+  auto run = [&](int threads) { return run_with([threads](int) { return threads; }); };
   const int before = omp_get_max_threads();
   const Result one = run(1);
   omp_set_num_threads(before);
   // more contacts than the size from which the contacts are split into blocks
   ASSERT_GT(one.contacts, 2 * parallel_min_floes);
   ASSERT_GT(one.dissipated, 0.0);
-  for (int threads : {2, 3, 4, 7}) {
-    const Result other = run(threads);
+  // 0: the count changed every 10 steps, 1, 2, 3, 7, 2, ...
+  for (int threads : {2, 3, 4, 7, 0}) {
+    const Result other =
+        threads > 0 ? run(threads) : run_with([](int k) { return std::array<int, 4>{1, 2, 3, 7}[(k / 10) % 4]; });
     omp_set_num_threads(before);
     ASSERT_EQ(other.x.size(), one.x.size());
     for (std::size_t i = 0; i < one.x.size(); ++i) {
