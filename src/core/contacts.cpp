@@ -98,11 +98,19 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   out.clear();
   std::size_t k = 0;
   const std::size_t end = candidates.size();
+  // spheres (r1 = 0) touch along their centre line: no axes, no closest-point search
+  const bool spheres = !(shape_.r1 > 0.0);
   // in slot order: a's floe contacts (sorted by b), then a's barrier contact
   for (std::uint32_t a = first; a < last; ++a) {
     for (; k < end && candidates[k].a == a; ++k) {
       const CandidatePair& p = candidates[k];
       if (floes.fixed[p.a] && floes.fixed[p.b]) continue;
+      if (spheres) {
+        const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
+                                                        shape_.r2, shape_.r2);
+        if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
+        continue;
+      }
       const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
       const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
                         floe_axis(floes.orientation[p.b]), shape_.r1};

@@ -465,6 +465,35 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   return g;
 }
 
+ContactGeometry sphere_sphere_contact(const Vec3& ca, const Vec3& cb, double r2a, double r2b) {
+  // floe_floe_contact's steps with r1 = 0: the share is 1 (no face), and the closest points
+  // of the core "disks" are their centres, as disk_disk_closest gives them (about a's centre)
+  ContactGeometry g;
+  const double reach = r2a + r2b;
+  const Vec3 delta = cb - ca;
+  const double dn = delta.norm();
+  if (!(dn < reach)) {
+    g.distance = dn;
+    return g;
+  }
+  const Vec3 on_b = delta + ca;
+  g.distance = dn;
+  Vec3 n;
+  if (g.distance > 1e-9 * reach) {
+    n = (on_b - ca) / g.distance;
+  } else {
+    // the centres coincide: no direction to push apart along (floe_floe_contact falls back
+    // on b's axis; a sphere's is its orientation's z, which this call does not have: +z)
+    g.cores_intersect = true;
+    n = dn > 1e-9 * reach ? Vec3(delta / dn) : Vec3::UnitZ();
+  }
+  const double overlap = reach - g.distance;
+  g.single = {ca + (r2a - 0.5 * overlap) * n, n, overlap};
+  g.normal = n;
+  g.touching = overlap > 0.0;
+  return g;
+}
+
 ContactGeometry floe_barrier_contact(const CoreDisk& a, double r2a, double plane_x,
                                      double parallel_cos) {
   ContactGeometry g;

@@ -90,6 +90,11 @@ struct ContactGeometry {
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos, Vec3* separation = nullptr);
 
+// The same for spheres (floes with r1 = 0, pancake's sphere limit): the closest points are the
+// centres, so neither axis is needed. For a pair that touches it returns what
+// floe_floe_contact returns with r1 = 0, to the bit; apart pairs are not touching in both.
+ContactGeometry sphere_sphere_contact(const Vec3& ca, const Vec3& cb, double r2a, double r2b);
+
 // Contact between floe a and the barrier plane x = plane_x (normal +x toward the wall): the
 // same blend, with s = s_theta of the angle between the floe's axis and the wall's normal
 // (the wall has no edge to slide off).

@@ -548,6 +548,40 @@ TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
 // nor call a touching pair apart. Pairs near contact, moved a little as in a step, then asked
 // with last call's closest direction, with that direction turned by up to 0.2 rad (a poorer
 // bound, still a bound), and with none.
+// Spheres (r1 = 0) take a shortcut without axes: for every pair that touches it must give what
+// the general narrow phase gives, to the bit, whatever the (irrelevant) axes; and the same
+// pairs touch. Centres far from the origin and within 1.3 reach, a third of them overlapping.
+TEST(NarrowPhaseFloeFloe, SphereShortcutIsTheGeneralContactToTheBit) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double r2 = 0.0835, reach = 2.0 * r2;
+  int touching = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vec3 ca(300.0 + 50.0 * u(rng), 4.0 + 4.0 * u(rng), 0.2 * u(rng));
+    Vec3 dir(u(rng), u(rng), trial % 2 ? 0.0 : u(rng));
+    dir.normalize();
+    const Vec3 cb = ca + (0.65 + 0.65 * u(rng)) * reach * dir;
+    const Vec3 axis_a = Vec3(u(rng), u(rng), u(rng)).normalized(), axis_b = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const ContactGeometry general = floe_floe_contact({ca, axis_a, 0.0}, r2, {cb, axis_b, 0.0}, r2, 2.0);
+    const ContactGeometry sphere = sphere_sphere_contact(ca, cb, r2, r2);
+    ASSERT_EQ(sphere.touching, general.touching) << trial;
+    if (!general.touching) continue;
+    ++touching;
+    ASSERT_EQ(sphere.share, general.share) << trial;
+    ASSERT_EQ(sphere.distance, general.distance) << trial;
+    ASSERT_EQ(sphere.single.point, general.single.point) << trial;
+    ASSERT_EQ(sphere.single.normal, general.single.normal) << trial;
+    ASSERT_EQ(sphere.single.overlap, general.single.overlap) << trial;
+    ASSERT_EQ(sphere.normal, general.normal) << trial;
+    ASSERT_EQ(sphere.cores_intersect, general.cores_intersect) << trial;
+    ASSERT_EQ(sphere.share_theta, general.share_theta) << trial;
+    ASSERT_EQ(sphere.share_lambda, general.share_lambda) << trial;
+    ASSERT_EQ(sphere.rate_theta, general.rate_theta) << trial;
+    ASSERT_EQ(sphere.rate_lambda, general.rate_lambda) << trial;
+  }
+  EXPECT_GT(touching, 5000);
+}
+
 TEST(NarrowPhaseFloeFloe, RememberedSeparationChangesNoTouchingPair) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
