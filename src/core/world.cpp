@@ -304,10 +304,15 @@ double World::potential_energy() const {
   return e;
 }
 
+EnergyLedger World::ledger() const {
+  EnergyLedger l = ledger_;
+  l.kinetic = kinetic_energy();
+  return l;
+}
+
 void World::update_ledger() {
   const auto t0 = Clock::now();
   const double dt = dt_.chosen;
-  ledger_.kinetic = kinetic_energy();
   ledger_.potential = potential_energy();
   ledger_.flowed += std::abs(ledger_.potential - previous_potential_);
   previous_potential_ = ledger_.potential;
@@ -336,7 +341,7 @@ World::Snapshot World::save() const {
           steps_,
           next_id_,
           floes_,
-          ledger_,
+          ledger(),
           contacts_ ? contacts_->history() : std::vector<ContactRecord>{},
           inflow_ ? inflow_->rng_state() : 0,
           next_inflow_};

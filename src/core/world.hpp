@@ -64,7 +64,10 @@ class World {
   const FloeArrays& floes() const { return floes_; }
   const FloeShape& shape() const { return shape_; }
   const MassModel& mass() const { return mass_; }
-  const EnergyLedger& ledger() const { return ledger_; }
+  // the ledger, with the kinetic energy of the current state: a state function the step does
+  // not need, so it is summed over the floes when asked (at a series row, a check, a save)
+  // instead of at every step
+  EnergyLedger ledger() const;
   const Scene& scene() const { return scene_; }
   const StageTimes& stage_times() const { return times_; }
   // contacts of the last step (empty without [contact])
