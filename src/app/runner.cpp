@@ -286,6 +286,12 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   if (info.overrun.floe_steps > 0) progress.message(overrun_summary(world, info.overrun));
   if (!options.quiet) {
     print_time_breakdown(world, wall);
+    if (info.threads_automatic) {
+      std::string counts;
+      for (const auto& [threads, steps] : info.steps_by_threads)
+        counts += (counts.empty() ? "" : ", ") + std::to_string(steps) + " steps on " + std::to_string(threads);
+      std::printf("threads: automatic, up to %d: %s\n", info.threads, counts.c_str());
+    }
     std::printf("%.3g floe-steps/s; energy balance error %.2e; output in %s\n",
                 wall > 0 ? static_cast<double>(info.floe_steps - floe_steps_before) / wall : 0.0,
                 world.ledger().relative_error(), options.out.c_str());
