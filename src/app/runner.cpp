@@ -124,10 +124,11 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   const int asked = requested_threads(scene, options.threads);
   info.threads_automatic = asked == 0;
 #ifdef _OPENMP
-  info.threads = info.threads_automatic ? usable_cpus() : asked;
+  const int usable = usable_cpus();
 #else
-  info.threads = 1;  // built without OpenMP: one thread whatever is asked
+  const int usable = 1;  // built without OpenMP: automatic means one
 #endif
+  info.threads = info.threads_automatic ? usable : asked;
   // automatic: the tuner picks among the usable CPUs' count and its halves as the run goes
   ThreadTuner tuner(info.threads_automatic ? info.threads : 1);
   const int first_threads = info.threads_automatic ? tuner.threads() : info.threads;
