@@ -71,6 +71,30 @@ TEST(Placement, LayerFollowsTheDomainSoNeighboursAreNearInMemory) {
   EXPECT_LE(widest, 30u) << "of " << layer.size() << " floes";
 }
 
+TEST(Placement, AvoidsExistingFloesEvenStackedManyToACell) {
+  // a pile of twelve floes within one grid cell (1 m x 1.09 m here), more than a cell keeps
+  // in place, and a row on the seam: the layer keeps a diameter from every one of them
+  Scene s = paper_layer(0.45);
+  s.domain.length = 40.0;
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const double r = shape.outer_radius();
+  std::vector<Vec3> existing;
+  for (int k = 0; k < 12; ++k) existing.emplace_back(10.05 + 0.07 * k, 4.4 + 0.05 * k, 0.2 * k);
+  for (int k = 0; k < 6; ++k) existing.emplace_back(20.0 + 1.1 * k, 8.7, 0.0);
+  const std::vector<Vec3> layer = random_layer(s, shape, existing);
+  ASSERT_GT(layer.size(), 0u);
+  std::vector<Vec3> all = existing;
+  all.insert(all.end(), layer.begin(), layer.end());
+  for (Vec3& p : all) p.z() = 0.0;  // the distance in the plane: the stack stays stacked
+  BroadPhase bp(2.0 * r, 8.75);
+  std::vector<CandidatePair> pairs;
+  bp.find_pairs(all, pairs);
+  const auto given = static_cast<std::uint32_t>(existing.size());
+  std::size_t with_new = 0;
+  for (const CandidatePair& p : pairs) with_new += p.b >= given;
+  EXPECT_EQ(with_new, 0u) << "new floes within a diameter of another floe";
+}
+
 TEST(Placement, FloatsWhereBuoyancyCarriesTheWeight) {
   Scene s = paper_layer(0.2);
   s.domain.length = 30.0;
