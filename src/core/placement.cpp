@@ -111,17 +111,15 @@ std::vector<Vec3> random_layer(const Scene& scene, const FloeShape& shape,
   std::vector<Vec3> out;
   out.reserve(wanted);
   const double diameter2 = 4.0 * r * r;
-  const double half_width = 0.5 * width;
   const std::size_t max_attempts = 2000 * wanted + 100000;
   for (std::size_t attempt = 0; out.size() < wanted && attempt < max_attempts; ++attempt) {
     const double x = r + rng.uniform() * (length - 2.0 * r);
     const double y = rng.uniform() * width;
     auto [i, j] = cell_of(x, y);
-    // overlap with a centre (qx, qy), across the periodic seam: below |dy| = width/2 the
-    // nearest image is the centre itself (round(dy/width) = 0), so the division is skipped
+    // overlap with a centre (qx, qy), across the periodic seam (image_turns: std::round's
+    // bits, without its call away from the seam)
     auto overlaps = [&](double qx, double qy) {
-      double dy = qy - y;
-      if (!(std::abs(dy) < half_width)) dy -= width * std::round(dy / width);
+      const double dy = qy - y - width * image_turns((qy - y) / width);
       const double dx = qx - x;
       return dx * dx + dy * dy < diameter2;
     };
