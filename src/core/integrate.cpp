@@ -1,6 +1,7 @@
 #include "core/integrate.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace pancake {
 
@@ -49,41 +50,55 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   const double inv_m = 1.0 / mass.translational_mass;
   const Vec3 inverse_inertia = mass.inertia.cwiseInverse();
   const std::size_t n = floes.size();
+  const double h_inv_m = h * inv_m;
+  // the arrays' addresses in locals: Eigen's packet stores may alias anything, so through
+  // `floes` every iteration would load them again
+  const std::uint8_t* fixed = floes.fixed.data();
+  const Vec3* force = floes.force.data();
+  const Vec3* torque = floes.torque.data();
+  const Quat* orientation = floes.orientation.data();
+  Vec3* velocity = floes.velocity.data();
+  Vec3* angular_velocity = floes.angular_velocity.data();
   if (mass.isotropic()) {
     const double h_inv_i = h / mass.inertia.z();
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
     for (std::size_t i = 0; i < n; ++i) {
-      if (floes.fixed[i]) continue;
-      floes.velocity[i] += (h * inv_m) * floes.force[i];
-      floes.angular_velocity[i] += h_inv_i * floes.torque[i];
+      if (fixed[i]) continue;
+      velocity[i] += h_inv_m * force[i];
+      angular_velocity[i] += h_inv_i * torque[i];
     }
     return;
   }
   // each floe on its own: any thread count gives the same bits
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
-    if (floes.fixed[i]) continue;
-    floes.velocity[i] += (h * inv_m) * floes.force[i];
+    if (fixed[i]) continue;
+    velocity[i] += h_inv_m * force[i];
 
-    const Quat& q = floes.orientation[i];
+    const Quat& q = orientation[i];
     if (scheme == RotationScheme::walton_braun) {
       // predictor-corrector on Euler's equations over the half step (body frame)
-      const Vec3 w = q.conjugate() * floes.angular_velocity[i];
-      const Vec3 t = q.conjugate() * floes.torque[i];
+      const Vec3 w = q.conjugate() * angular_velocity[i];
+      const Vec3 t = q.conjugate() * torque[i];
       const Vec3 w_pred = w + h * angular_acceleration(w, t, mass.inertia, inverse_inertia);
       const Vec3 w_new = w + h * angular_acceleration(0.5 * (w + w_pred), t, mass.inertia, inverse_inertia);
-      floes.angular_velocity[i] = q * w_new;
+      angular_velocity[i] = q * w_new;
     } else {
       // world angular momentum takes the torque impulse
-      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
-      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * floes.torque[i];
-      floes.angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
+      const Vec3 w_body = q.conjugate() * angular_velocity[i];
+      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * torque[i];
+      angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
     }
   }
 }
 
 void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
+  const std::uint8_t* fixed = floes.fixed.data();  // in locals, as in kick
+  const Vec3* velocity = floes.velocity.data();
+  Vec3* angular_velocity = floes.angular_velocity.data();
+  Vec3* position = floes.position.data();
+  Quat* orientation = floes.orientation.data();
   if (mass.isotropic()) {
     // the angular velocity stays as it is; the orientation turns about it: the Cayley step
     // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q). The Cayley
@@ -92,31 +107,31 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // (the divisions were most of a sphere's step)
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
     for (std::size_t i = 0; i < n; ++i) {
-      if (floes.fixed[i]) continue;
-      floes.position[i] += dt * floes.velocity[i];
-      Quat& q = floes.orientation[i];
-      q = cayley_unscaled(dt * floes.angular_velocity[i]) * q;
+      if (fixed[i]) continue;
+      position[i] += dt * velocity[i];
+      Quat& q = orientation[i];
+      q = cayley_unscaled(dt * angular_velocity[i]) * q;
       q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());
     }
     return;
   }
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
-    if (floes.fixed[i]) continue;
-    floes.position[i] += dt * floes.velocity[i];
+    if (fixed[i]) continue;
+    position[i] += dt * velocity[i];
 
-    Quat& q = floes.orientation[i];
+    Quat& q = orientation[i];
     if (scheme == RotationScheme::walton_braun) {
       // the body-frame angular velocity is carried through the turn; Euler's equations
       // act in the kicks
-      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
+      const Vec3 w_body = q.conjugate() * angular_velocity[i];
       q = (q * cayley_step(dt * w_body)).normalized();
-      floes.angular_velocity[i] = q * w_body;
+      angular_velocity[i] = q * w_body;
     } else {
-      const Vec3 w_body = q.conjugate() * floes.angular_velocity[i];
+      const Vec3 w_body = q.conjugate() * angular_velocity[i];
       const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body);
       q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
-      floes.angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
+      angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
     }
   }
 }

@@ -225,23 +225,34 @@ void World::predict_velocities() {
   const double inv_m = 1.0 / mass_.translational_mass;
   const bool isotropic = mass_.isotropic();
   const double h_inv_i = h / mass_.inertia.z();
+  const double h_inv_m = h * inv_m;
+  // the arrays' addresses in locals (Eigen's packet stores may alias anything)
+  const std::uint8_t* fixed = floes_.fixed.data();
+  const Vec3* velocity = floes_.velocity.data();
+  const Vec3* angular_velocity = floes_.angular_velocity.data();
+  const Vec3* force = floes_.force.data();
+  const Vec3* torque = floes_.torque.data();
+  const Quat* orientation = floes_.orientation.data();
+  Vec3* v_out = predicted_velocity_.data();
+  Vec3* w_out = predicted_angular_velocity_.data();
+  const Vec3 inertia = mass_.inertia;
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
   for (std::size_t i = 0; i < n; ++i) {
-    if (floes_.fixed[i]) {
-      predicted_velocity_[i].setZero();
-      predicted_angular_velocity_[i].setZero();
+    if (fixed[i]) {
+      v_out[i].setZero();
+      w_out[i].setZero();
       continue;
     }
-    predicted_velocity_[i] = floes_.velocity[i] + (h * inv_m) * floes_.force[i];
+    v_out[i] = velocity[i] + h_inv_m * force[i];
     if (isotropic) {
-      predicted_angular_velocity_[i] = floes_.angular_velocity[i] + h_inv_i * floes_.torque[i];
+      w_out[i] = angular_velocity[i] + h_inv_i * torque[i];
       continue;
     }
-    const Quat& q = floes_.orientation[i];
-    const Vec3 w = q.conjugate() * floes_.angular_velocity[i];
-    const Vec3 t = q.conjugate() * floes_.torque[i];
-    const Vec3 alpha = (t - w.cross(mass_.inertia.cwiseProduct(w))).cwiseQuotient(mass_.inertia);
-    predicted_angular_velocity_[i] = floes_.angular_velocity[i] + h * (q * alpha);
+    const Quat& q = orientation[i];
+    const Vec3 w = q.conjugate() * angular_velocity[i];
+    const Vec3 t = q.conjugate() * torque[i];
+    const Vec3 alpha = (t - w.cross(inertia.cwiseProduct(w))).cwiseQuotient(inertia);
+    w_out[i] = angular_velocity[i] + h * (q * alpha);
   }
   times_.integrate += seconds_since(t0);
 }
