@@ -48,10 +48,17 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
                            std::vector<CandidatePair>& out) const {
   // the grid's own test (BroadPhase::pairs_of), term for term: the same pairs and shifts
   const double reach2 = reach_ * reach_;
+  // a pair less than a quarter of the width apart in y is not across the seam: its quotient
+  // is below 1/2 whatever the rounding, so image_turns gives a zero with y's sign, and the
+  // division can be skipped
+  const double quarter = 0.25 * width_;
+  const CandidatePair* listed = listed_.data();
+  const Vec3* x = positions.data();
   for (std::size_t k = first; k < last; ++k) {
-    const CandidatePair& c = listed_[k];
-    const Vec3 d = positions[c.b] - positions[c.a];
-    const double shift = -width_ * image_turns(d.y() / width_);
+    const CandidatePair& c = listed[k];
+    const Vec3 d = x[c.b] - x[c.a];
+    const double shift = std::abs(d.y()) < quarter ? -width_ * std::copysign(0.0, d.y())
+                                                   : -width_ * image_turns(d.y() / width_);
     const double dy = d.y() + shift;
     if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
       out.push_back({c.a, c.b, shift, static_cast<std::uint32_t>(k)});
