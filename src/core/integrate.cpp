@@ -3,6 +3,10 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace pancake {
 
 namespace {
@@ -22,6 +26,16 @@ Quat axis_angle(const Vec3& axis_unit, double angle) {
 Quat cayley_unscaled(const Vec3& rotation) {
   const Vec3 a = 0.25 * rotation;
   return Quat(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
+}
+
+// out = {1/sqrt(x0), 1/sqrt(x1)}, each exactly as 1.0 / std::sqrt(x) rounds it
+inline void inverse_square_roots(double x0, double x1, double out[2]) {
+#if defined(__SSE2__)
+  _mm_storeu_pd(out, _mm_div_pd(_mm_set1_pd(1.0), _mm_sqrt_pd(_mm_set_pd(x1, x0))));
+#else
+  out[0] = 1.0 / std::sqrt(x0);
+  out[1] = 1.0 / std::sqrt(x1);
+#endif
 }
 
 }  // namespace
@@ -104,14 +118,26 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q). The Cayley
     // quaternion (1 - a², 2a)/(1 + a²) is a unit one, so its scale can go with the product's
     // normalisation: one square root and one division per floe instead of three divisions
-    // (the divisions were most of a sphere's step)
+    // (the divisions were most of a sphere's step). Two floes at a time share one packed
+    // square root and one packed division, which cost about what one scalar each does; each
+    // lane is the same IEEE operation, so the bits are those of one floe at a time
+    const std::size_t pairs = (n + 1) / 2;
 #pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (fixed[i]) continue;
-      position[i] += dt * velocity[i];
-      Quat& q = orientation[i];
-      q = cayley_unscaled(dt * angular_velocity[i]) * q;
-      q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());
+    for (std::size_t j = 0; j < pairs; ++j) {
+      const std::size_t i = 2 * j;
+      const bool second = i + 1 < n;
+      const Quat p0 = cayley_unscaled(dt * angular_velocity[i]) * orientation[i];
+      const Quat p1 = second ? Quat(cayley_unscaled(dt * angular_velocity[i + 1]) * orientation[i + 1]) : Quat::Identity();
+      double scale[2];
+      inverse_square_roots(p0.coeffs().squaredNorm(), p1.coeffs().squaredNorm(), scale);
+      if (!fixed[i]) {
+        position[i] += dt * velocity[i];
+        orientation[i].coeffs() = p0.coeffs() * scale[0];
+      }
+      if (second && !fixed[i + 1]) {
+        position[i + 1] += dt * velocity[i + 1];
+        orientation[i + 1].coeffs() = p1.coeffs() * scale[1];
+      }
     }
     return;
   }
