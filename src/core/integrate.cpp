@@ -75,17 +75,15 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   Vec3* angular_velocity = floes.angular_velocity.data();
   if (mass.isotropic()) {
     const double h_inv_i = h / mass.inertia.z();
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-    for (std::size_t i = 0; i < n; ++i) {
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
       if (fixed[i]) continue;
       velocity[i] += h_inv_m * force[i];
       angular_velocity[i] += h_inv_i * torque[i];
-    }
+    });
     return;
   }
   // each floe on its own: any thread count gives the same bits
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i) {
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) continue;
     velocity[i] += h_inv_m * force[i];
 
@@ -103,7 +101,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
       const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * torque[i];
       angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
     }
-  }
+  });
 }
 
 void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
@@ -122,8 +120,7 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // square root and one packed division, which cost about what one scalar each does; each
     // lane is the same IEEE operation, so the bits are those of one floe at a time
     const std::size_t pairs = (n + 1) / 2;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-    for (std::size_t j = 0; j < pairs; ++j) {
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, pairs, {
       const std::size_t i = 2 * j;
       const bool second = i + 1 < n;
       const Quat p0 = cayley_unscaled(dt * angular_velocity[i]) * orientation[i];
@@ -138,11 +135,10 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
         position[i + 1] += dt * velocity[i + 1];
         orientation[i + 1].coeffs() = p1.coeffs() * scale[1];
       }
-    }
+    });
     return;
   }
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i) {
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) continue;
     position[i] += dt * velocity[i];
 
@@ -159,7 +155,7 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
       q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
       angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
     }
-  }
+  });
 }
 
 }  // namespace pancake

@@ -30,10 +30,17 @@ bool NeighbourList::must_rebuild(const std::vector<Vec3>& positions,
   // reach + skin then. A little short of half, so that round-off in the distances cannot
   // lose a pair; a non-finite position fails the comparison and rebuilds.
   const double limit2 = 0.2401 * skin_ * skin_;  // (0.49 skin)^2
+  const Vec3* x = positions.data();
+  const Vec3* x0 = reference_.data();
   bool far = false;
-#pragma omp parallel for schedule(static) reduction(|| : far) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i)
-    if (!((positions[i] - reference_[i]).squaredNorm() <= limit2)) far = true;
+  if (parallel_loop(n)) {
+#pragma omp parallel for schedule(static) reduction(|| : far)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!((x[i] - x0[i]).squaredNorm() <= limit2)) far = true;
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!((x[i] - x0[i]).squaredNorm() <= limit2)) far = true;
+  }
   return far;
 }
 

@@ -236,8 +236,7 @@ void World::predict_velocities() {
   Vec3* v_out = predicted_velocity_.data();
   Vec3* w_out = predicted_angular_velocity_.data();
   const Vec3 inertia = mass_.inertia;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i) {
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) {
       v_out[i].setZero();
       w_out[i].setZero();
@@ -253,7 +252,7 @@ void World::predict_velocities() {
     const Vec3 t = q.conjugate() * torque[i];
     const Vec3 alpha = (t - w.cross(inertia.cwiseProduct(w))).cwiseQuotient(inertia);
     w_out[i] = angular_velocity[i] + h * (q * alpha);
-  }
+  });
   times_.integrate += seconds_since(t0);
 }
 
@@ -281,8 +280,7 @@ void World::apply_effects() {
     const auto t0 = Clock::now();
     const std::size_t n = floes_.size();
     surface_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-    for (std::size_t i = 0; i < n; ++i) surface_[i] = wave_.sample(floes_.position[i].x(), t);
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { surface_[i] = wave_.sample(floes_.position[i].x(), t); });
     sampling = seconds_since(t0);
   }
   const EffectContext ctx{t, dt_.chosen, &mass_, &predicted_velocity_, &predicted_angular_velocity_,

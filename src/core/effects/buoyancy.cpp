@@ -494,8 +494,7 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
   const std::size_t n = floes.size();
   force_.assign(n, Vec3::Zero());
   moment_.assign(n, Vec3::Zero());
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i) {
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (floes.fixed[i]) continue;
     const ForceMoment fm =
         ctx.surface ? buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], (*ctx.surface)[i], density_, g_)
@@ -504,7 +503,7 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
     moment_[i] = fm.moment;
     floes.force[i] += fm.force;
     floes.torque[i] += fm.moment;
-  }
+  });
 }
 
 double Buoyancy::power(const FloeArrays& floes) const {

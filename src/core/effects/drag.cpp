@@ -32,8 +32,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   const double half_rho = 0.5 * density_;
   const double k_inplane = half_rho * drag_.rotation_inplane * inplane_face_moment(radius);
   const double k_normal = half_rho * drag_.rotation_normal * normal_face_moment(radius);
-#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
-  for (std::size_t i = 0; i < n; ++i) {
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     // a floe with another pressed under it is inside a pile, shielded from the water (unless
     // drag.interior = "wetted")
     if (floes.fixed[i] || (drag_.interior == PileDrag::shielded && (*ctx.covered)[i])) continue;
@@ -59,7 +58,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
     moment_[i] = m;
     floes.force[i] += f;
     floes.torque[i] += m;
-  }
+  });
 }
 
 double Drag::power(const FloeArrays& floes) const {
