@@ -280,7 +280,10 @@ void World::apply_effects() {
     const auto t0 = Clock::now();
     const std::size_t n = floes_.size();
     surface_.resize(n);
-    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { surface_[i] = wave_.sample(floes_.position[i].x(), t); });
+    const Vec3* position = floes_.position.data();  // in locals, as in predict_velocities
+    Wave::Sample* surface = surface_.data();
+    const Wave wave = wave_;
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { surface[i] = wave.sample(position[i].x(), t); });
     sampling = seconds_since(t0);
   }
   const EffectContext ctx{t, dt_.chosen, &mass_, &predicted_velocity_, &predicted_angular_velocity_,

@@ -32,7 +32,11 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   const double half_rho = 0.5 * density_;
   const double k_inplane = half_rho * drag_.rotation_inplane * inplane_face_moment(radius);
   const double k_normal = half_rho * drag_.rotation_normal * normal_face_moment(radius);
-  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
+  // an OpenMP region even on one thread (not PANCAKE_FOR_EACH_INDEX): as a plain loop this
+  // body compiled to code that took twice as long (the paper scene's first 3 s, one thread;
+  // cause not found), and one region a step costs little beside it
+#pragma omp parallel for schedule(static) if (n >= parallel_min_floes)
+  for (std::size_t i = 0; i < n; ++i) {
     // a floe with another pressed under it is inside a pile, shielded from the water (unless
     // drag.interior = "wetted")
     if (floes.fixed[i] || (drag_.interior == PileDrag::shielded && (*ctx.covered)[i])) continue;
@@ -58,7 +62,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
     moment_[i] = m;
     floes.force[i] += f;
     floes.torque[i] += m;
-  });
+  }
 }
 
 double Drag::power(const FloeArrays& floes) const {
