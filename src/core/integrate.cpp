@@ -7,6 +7,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "core/parallel.hpp"
+
 namespace pancake {
 
 namespace {

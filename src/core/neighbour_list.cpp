@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "core/state.hpp"
 
 namespace pancake {
@@ -32,14 +33,13 @@ bool NeighbourList::must_rebuild(const std::vector<Vec3>& positions,
   const double limit2 = 0.2401 * skin_ * skin_;  // (0.49 skin)^2
   const Vec3* x = positions.data();
   const Vec3* x0 = reference_.data();
+  auto moved_far = [x, x0, limit2](std::size_t i) { return !((x[i] - x0[i]).squaredNorm() <= limit2); };
   bool far = false;
-  if (parallel_loop(n)) {
+  if (parallel_loop(n)) {  // as PANCAKE_FOR_EACH_INDEX, with a reduction
 #pragma omp parallel for schedule(static) reduction(|| : far)
-    for (std::size_t i = 0; i < n; ++i)
-      if (!((x[i] - x0[i]).squaredNorm() <= limit2)) far = true;
+    for (std::size_t i = 0; i < n; ++i) far = far || moved_far(i);
   } else {
-    for (std::size_t i = 0; i < n; ++i)
-      if (!((x[i] - x0[i]).squaredNorm() <= limit2)) far = true;
+    for (std::size_t i = 0; i < n && !far; ++i) far = moved_far(i);
   }
   return far;
 }

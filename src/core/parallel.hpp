@@ -1,5 +1,8 @@
-// The few OpenMP queries the core needs, with one-thread answers when built without OpenMP.
+// The few OpenMP queries the core needs, with one-thread answers when built without OpenMP,
+// and its per-floe loops' threading.
 #pragma once
+
+#include <cstddef>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -28,5 +31,31 @@ inline int thread_count() {
   return 1;
 #endif
 }
+
+// below this many floes a per-floe loop runs on one thread: starting threads would cost more
+// than the loop (results never depend on it: each floe is computed on its own)
+inline constexpr std::size_t parallel_min_floes = 256;
+
+// whether a per-floe loop over n floes opens an OpenMP region: enough floes, and more than one
+// thread to share them
+inline bool parallel_loop(std::size_t n) { return n >= parallel_min_floes && max_threads() > 1; }
+
+// for (std::size_t i = 0; i < count; ++i) BODY, on the threads in static blocks when
+// `parallel`, else as a plain loop. An OpenMP `if` clause that is false still starts a team of
+// one, and ends it in a barrier whose release is a futex system call: about 10% of a sphere's
+// step on one thread, over the six loops. Each i must be computed on its own, so the bits do
+// not depend on the thread count. BODY is a braced block (`continue` works as in any loop); a
+// macro and not a function taking a lambda, as a lambda's captures are reloaded after each of
+// Eigen's stores, which may alias anything, and a body called from two loops is not inlined.
+#define PANCAKE_FOR_EACH_INDEX(parallel, i, count, ...)                 \
+  do {                                                                 \
+    const std::size_t pancake_count_ = (count);                        \
+    if (parallel) {                                                    \
+      _Pragma("omp parallel for schedule(static)")                     \
+      for (std::size_t i = 0; i < pancake_count_; ++i) __VA_ARGS__     \
+    } else {                                                           \
+      for (std::size_t i = 0; i < pancake_count_; ++i) __VA_ARGS__     \
+    }                                                                  \
+  } while (false)
 
 }  // namespace pancake

@@ -8,6 +8,7 @@
 #include "core/effects/drag.hpp"
 #include "core/effects/gravity.hpp"
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "core/placement.hpp"
 
 namespace pancake {

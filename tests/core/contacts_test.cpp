@@ -14,6 +14,7 @@
 #include <omp.h>
 #endif
 
+#include "core/parallel.hpp"
 #include "scene_builders.hpp"
 
 namespace pancake {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/parallel.hpp"
+
 namespace pancake {
 
 namespace {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/parallel.hpp"
+
 namespace pancake {
 
 namespace {
