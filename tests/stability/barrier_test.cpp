@@ -126,10 +126,11 @@ TEST(Barrier, TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
 // fails, by a hair: energy error -1.02e-03 at the default dt (goal 1e-3; -2.14e-3 with a
 // spring per manifold point kept per unit weight, -2.3e-2 before the hand-over's couple). It
 // falls fast with the step: -2.9e-4 at dt/2, -4.0e-5 at dt/4, -2.4e-5 at dt/8. Without
-// friction -9.7e-4, -9.2e-5, -2.0e-5; with e = 1 as well +9.1e-5: the error is the dashpot's
-// booking while the floe, turned by the 5 m/s impact, swings through the face hand-over in a
-// few steps (the rotational kick is not linear in the angular velocity, which the half-kick
-// booking assumes).
+// friction -9.7e-4, -9.2e-5, -2.0e-5; with e = 1 as well +9.1e-5. The damped floe, turned by
+// the 5 m/s impact, swings through the face hand-over in a few steps. The dashpots' booking
+// over the next step's first kick is not the cause: booked from the velocities that kick
+// really gives (the same kick run ahead on a copy) instead of extrapolated from this step's, the
+// error stayed -1.0189e-3 to five digits (2026-12-20, tried and not kept).
 TEST(Barrier, DISABLED_TiltedFloeEdgeOnBalancesEnergy) {
   World w(tilted_scene(5.0, paper_e, paper_mu));
   Watch watch(w);
