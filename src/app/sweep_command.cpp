@@ -101,8 +101,10 @@ CommandAction add_sweep_command(CLI::App& cli) {
   sub->add_option("-o,--output", opt->out, "folder for the runs (one subfolder each)")->required();
   sub->add_option("--set", opt->sets, "override a scene key in every run, e.g. --set run.duration=60 (repeatable)");
   sub->add_option("-j,--jobs", opt->jobs, "runs at a time (0: one per CPU this process may use)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--threads", opt->threads, "threads of each run (results do not depend on it)")
-      ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", opt->threads,
+                  "threads of each run (default 1; 0: automatic, each run steps on the count that is fastest "
+                  "as it goes, so the last runs take the cores the finished ones left); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
   auto* force = sub->add_flag("--force", opt->force, "start each run over when its folder is not empty");
   sub->add_option("--status-every", opt->status_every,
                   "seconds between status lines with each running run's simulated time, as of its last "

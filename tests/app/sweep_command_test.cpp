@@ -36,6 +36,24 @@ TEST(SweepCommand, RunsEveryValueInItsOwnFolder) {
             read_file(dir / "s" / "contact.restitution=0.75" / "series.csv"));
 }
 
+// --threads 0: each run picks its own thread count as it goes (run.json says so), with the
+// same bits as on one thread
+TEST(SweepCommand, AutomaticThreadsGiveTheSameRunsAsOneThread) {
+  TempDir dir("pancake-sweep-threads");
+  const std::string common =
+      "sweep " + shell_quote(test_scene("two_floes.toml")) + " --vary contact.restitution=0.25,0.5 -j 2 -o ";
+  ASSERT_EQ(run_pancake(common + shell_quote(dir / "one") + " --threads 1").exit_code, 0);
+  const auto r = run_pancake(common + shell_quote(dir / "auto") + " --threads 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* v : {"contact.restitution=0.25", "contact.restitution=0.5"}) {
+    EXPECT_EQ(read_file(dir / "auto" / v / "series.csv"), read_file(dir / "one" / v / "series.csv")) << v;
+    EXPECT_TRUE(contains(read_file(dir / "auto" / v / "run.json"), "\"threads_automatic\": true")) << v;
+    EXPECT_TRUE(contains(read_file(dir / "one" / v / "run.json"), "\"threads_automatic\": false")) << v;
+  }
+  // a negative count is bad input
+  EXPECT_EQ(run_pancake(common + shell_quote(dir / "bad") + " --threads -1").exit_code, 2);
+}
+
 // --resume after an interrupted sweep: a completed run is kept as it is, one that stopped
 // with a checkpoint (its run.json still says "running", as a killed run's does) is resumed
 // and ends with the same bytes, one not started yet starts, one with output but no checkpoint
