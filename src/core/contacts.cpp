@@ -106,13 +106,13 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const CandidatePair& p = candidates[k];
       if (floes.fixed[p.a] && floes.fixed[p.b]) continue;
       if (spheres) {
-        const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
+        const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], shifted_in_y(floes.position[p.b], p.shift_y),
                                                         shape_.r2, shape_.r2);
         if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
         continue;
       }
       const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
-      const CoreDisk db{floes.position[p.b] + Vec3(0.0, p.shift_y, 0.0),
+      const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y),
                         floe_axis(floes.orientation[p.b]), shape_.r1};
       const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
       if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
@@ -187,7 +187,7 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
   Vec3 cb = ca, vb = Vec3::Zero(), wb = Vec3::Zero(), vb_step = Vec3::Zero(), wb_step = Vec3::Zero();
   double m_eff = mass_.translational_mass;
   if (!c.barrier) {
-    cb = floes.position[c.b] + Vec3(0.0, c.shift_y, 0.0);
+    cb = shifted_in_y(floes.position[c.b], c.shift_y);
     vb = velocity[c.b];
     wb = angular_velocity[c.b];
     vb_step = floes.velocity[c.b];
