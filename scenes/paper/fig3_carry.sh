@@ -12,7 +12,8 @@
 # save:    (with the sweep's runs paused, kill -STOP, or stopped, so that each height's files
 #          are from one checkpoint) for each RUNS/waves.height=H: run.json and series.csv, then the checkpoint
 #          (checkpoint/state.bin, gzipped) while the run is not complete, or profile.csv
-#          (gzipped) once it is. The commit whose binary runs the sweep goes in CARRY/BINARY
+#          (gzipped; -n, so that an unchanged file saves to the same bytes) once it is. The
+#          commit whose binary runs the sweep goes in CARRY/BINARY
 #          (from RUNS/../bin/pancake-COMMIT). Commit CARRY afterwards.
 # restore: the reverse, into RUNS, and builds the sweep's binary from the commit in
 #          CARRY/BINARY (a git worktree in /tmp, the pancake target only) into
@@ -57,9 +58,9 @@ case "$mode" in
       cp "$d/run.json" "$out.new/"
       [[ -f "$d/series.csv" ]] && cp "$d/series.csv" "$out.new/"
       if [[ "$status" == completed ]]; then
-        [[ -f "$d/profile.csv" ]] && gzip -9 -c "$d/profile.csv" > "$out.new/profile.csv.gz"
+        [[ -f "$d/profile.csv" ]] && gzip -9 -n -c "$d/profile.csv" > "$out.new/profile.csv.gz"
       else
-        gzip -9 -c "$d/checkpoint/state.bin" > "$out.new/state.bin.gz"
+        gzip -9 -n -c "$d/checkpoint/state.bin" > "$out.new/state.bin.gz"
       fi
       rm -rf "$out" && mv "$out.new" "$out"
       echo "saved $name ($status, $(du -sh "$out" | cut -f1))"
