@@ -41,20 +41,21 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
   // could overflow it, are no state either): one sum per floe, and the floe that has one is
   // looked for only then
   const FloeArrays& f = world.floes();
-  // (four running sums, so that the additions do not wait on one another; any order tells
-  // the same, finite or not)
+  // (running sums of whole vectors, each component its own: packed additions that do not
+  // wait on one another; any order tells the same, finite or not)
   const Vec3* x = f.position.data();
   const Vec3* v = f.velocity.data();
   const Vec3* w = f.angular_velocity.data();
   const Quat* q = f.orientation.data();
-  double sums[4] = {0.0, 0.0, 0.0, 0.0};
+  Vec3 sum_x = Vec3::Zero(), sum_v = Vec3::Zero(), sum_w = Vec3::Zero();
+  Eigen::Vector4d sum_q = Eigen::Vector4d::Zero();
   for (std::size_t i = 0; i < f.size(); ++i) {
-    sums[0] += x[i].sum();
-    sums[1] += v[i].sum();
-    sums[2] += w[i].sum();
-    sums[3] += q[i].coeffs().sum();
+    sum_x += x[i];
+    sum_v += v[i];
+    sum_w += w[i];
+    sum_q += q[i].coeffs();
   }
-  const double sum = (sums[0] + sums[1]) + (sums[2] + sums[3]);
+  const double sum = (sum_x.sum() + sum_v.sum()) + (sum_w.sum() + sum_q.sum());
   for (std::size_t i = 0; !std::isfinite(sum) && i < f.size(); ++i) {
     if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
         f.orientation[i].coeffs().allFinite())
