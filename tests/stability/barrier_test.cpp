@@ -130,7 +130,13 @@ TEST(Barrier, TiltedFloeEdgeOnStaysUnderItsEffectiveMassBound) {
 // the 5 m/s impact, swings through the face hand-over in a few steps. The dashpots' booking
 // over the next step's first kick is not the cause: booked from the velocities that kick
 // really gives (the same kick run ahead on a copy) instead of extrapolated from this step's, the
-// error stayed -1.0189e-3 to five digits (2026-12-20, tried and not kept).
+// error stayed -1.0189e-3 to five digits (2026-12-20, tried and not kept). Where it is made
+// (the same scene as a TOML file, series every step): -0.18 J in the first step of the first
+// impact (a fresh contact at 5 m/s), -0.29 J more over the rest of it, and -0.98 J net in the
+// second (t = 0.062-0.085 s, the floe turned by the first swinging its face in), in steps
+// of -0.75 to +0.42 J that partly cancel: a trapezoid error of the springs' work where the
+// force turns fast, not a steady leak. Capping the fresh-point dashpot weight at 3/2 made it
+// -1.043e-3; the rotation scheme (symmetric-split: -1.0191e-3) does not matter.
 TEST(Barrier, DISABLED_TiltedFloeEdgeOnBalancesEnergy) {
   World w(tilted_scene(5.0, paper_e, paper_mu));
   Watch watch(w);
