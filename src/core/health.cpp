@@ -38,8 +38,8 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
 
   // a NaN or an infinity anywhere in the state. A sum of the state's numbers is finite when
   // they all are (a NaN or an infinity carries into it; finite numbers near 1e307, which
-  // could overflow it, are no state either): one sum per floe, and the floe that has one is
-  // looked for only then
+  // could overflow it, are no state either): one pass of sums over the floes, and the floe
+  // that has a non-finite number is looked for only when the sum is not finite
   const FloeArrays& f = world.floes();
   // (running sums of whole vectors, each component its own: packed additions that do not
   // wait on one another; any order tells the same, finite or not)
