@@ -39,7 +39,7 @@ if(PANCAKE_STABILITY_SOURCES)
     PROPERTIES LABELS stability)
 endif()
 
-# the paper study's analysis script (scenes/paper/pile_law.py), where Python is installed (it
+# the paper study's analysis scripts (scenes/paper/pile_law.py, sweep_table.py), where Python is installed (it
 # is not one of pancake's dependencies: the script is for reading runs, not for making them)
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
@@ -47,8 +47,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper/pile_law_test.py
                    ${CMAKE_SOURCE_DIR}/scenes/paper/pile_law.py)
   set_tests_properties(PileLaw.GivesBackTheThrustLawOfASyntheticRun PROPERTIES LABELS paper)
+  add_test(NAME SweepTable.TablesOfTwoSyntheticRuns
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper/sweep_table_test.py
+                   ${CMAKE_SOURCE_DIR}/scenes/paper/sweep_table.py)
+  set_tests_properties(SweepTable.TablesOfTwoSyntheticRuns PROPERTIES LABELS paper)
 else()
-  message(STATUS "python3 not found: the test of scenes/paper/pile_law.py is left out")
+  message(STATUS "python3 not found: the tests of scenes/paper/pile_law.py and sweep_table.py are left out")
 endif()
 
 # the script that carries the full-length Figure 3 sweep between machines

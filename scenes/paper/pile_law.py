@@ -51,6 +51,21 @@ def mean(values):
     return sum(values) / len(values) if values else float("nan")
 
 
+def windows(t, force, peak, width):
+    """(start, end, mean force, peak force, whole) of each window of width s from t = 0 that
+    holds a row; whole is False for the last one where the series ends inside it."""
+    out = []
+    start = 0.0
+    while start < t[-1] - 0.01:  # not a window for the last row alone, a round-off past its end
+        end = start + width
+        f = [x for tt, x in zip(t, force) if start < tt <= end]
+        pk = [x for tt, x in zip(t, peak) if start < tt <= end]
+        if f:
+            out.append((start, end, mean(f), max(pk), end <= t[-1] + 0.01))
+        start = end
+    return out
+
+
 def pile_length(points, barrier, level):
     """Distance from the barrier back to where the 5 m running mean first falls under level."""
     xs = sorted(points)
@@ -89,15 +104,9 @@ def main():
         sys.exit(f"pile_law.py: {a.run}: {e}")
 
     print(f"{a.run}: {len(t)} rows to t = {t[-1]:.1f} s, {floes} floes at the end")
-    start = 0.0
-    while start < t[-1] - 0.01:  # not a window for the last row alone, a round-off past its end
-        end = start + a.window
-        f = [x for tt, x in zip(t, force) if start < tt <= end]
-        pk = [x for tt, x in zip(t, peak) if start < tt <= end]
-        if f:
-            part = f" (only to {t[-1]:.1f} s)" if end > t[-1] + 0.01 else ""
-            print(f"  {start:6.0f}-{end:6.0f} s: mean {mean(f) / 1e3:7.2f} kN, peak {max(pk) / 1e3:6.1f} kN{part}")
-        start = end
+    for start, end, f, pk, whole in windows(t, force, peak, a.window):
+        part = "" if whole else f" (only to {t[-1]:.1f} s)"
+        print(f"  {start:6.0f}-{end:6.0f} s: mean {f / 1e3:7.2f} kN, peak {pk / 1e3:6.1f} kN{part}")
     k_peak = max(range(len(peak)), key=lambda i: peak[i])
     print(f"  highest peak {peak[k_peak] / 1e3:.1f} kN at t = {t[k_peak]:.1f} s")
 
