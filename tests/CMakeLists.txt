@@ -39,8 +39,8 @@ if(PANCAKE_STABILITY_SOURCES)
     PROPERTIES LABELS stability)
 endif()
 
-# the paper study's analysis scripts (scenes/paper/pile_law.py, sweep_table.py), where Python is installed (it
-# is not one of pancake's dependencies: the script is for reading runs, not for making them)
+# the paper study's analysis scripts (scenes/paper/pile_law.py, sweep_table.py), where Python is
+# installed (it is not one of pancake's dependencies: the scripts read runs, they do not make them)
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME PileLaw.GivesBackTheThrustLawOfASyntheticRun

@@ -66,6 +66,12 @@ def windows(t, force, peak, width):
     return out
 
 
+def highest_peak(t, peak):
+    """(peak force, its time) of the highest 0.5 s peak of the series."""
+    k = max(range(len(peak)), key=lambda i: peak[i])
+    return peak[k], t[k]
+
+
 def pile_length(points, barrier, level):
     """Distance from the barrier back to where the 5 m running mean first falls under level."""
     xs = sorted(points)
@@ -107,8 +113,8 @@ def main():
     for start, end, f, pk, whole in windows(t, force, peak, a.window):
         part = "" if whole else f" (only to {t[-1]:.1f} s)"
         print(f"  {start:6.0f}-{end:6.0f} s: mean {f / 1e3:7.2f} kN, peak {pk / 1e3:6.1f} kN{part}")
-    k_peak = max(range(len(peak)), key=lambda i: peak[i])
-    print(f"  highest peak {peak[k_peak] / 1e3:.1f} kN at t = {t[k_peak]:.1f} s")
+    top, t_top = highest_peak(t, peak)
+    print(f"  highest peak {top / 1e3:.1f} kN at t = {t_top:.1f} s")
 
     c = 0.5 * a.rho_ice * (1.0 - a.rho_ice / a.rho_water) * a.g * a.width
     fit = []

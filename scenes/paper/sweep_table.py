@@ -21,7 +21,7 @@ import signal
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pile_law import read_series, windows  # noqa: E402  (the same windows as pile_law.py's)
+from pile_law import highest_peak, read_series, windows  # noqa: E402  (the same windows and peak as pile_law.py's)
 
 SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
@@ -47,7 +47,6 @@ def read_run(run, width):
         with open(os.path.join(run, "run.json")) as f:
             info = json.load(f)
         t, force, peak, _ = read_series(run)
-        k = max(range(len(peak)), key=lambda i: peak[i])
         return {
             "status": "complete" if info["status"] == "completed" else info["status"],
             "sim_time": info["sim_time"],
@@ -55,7 +54,7 @@ def read_run(run, width):
             "wall": info["wall_seconds"],
             "rate": info["floe_steps"] / info["wall_seconds"] if info["wall_seconds"] > 0 else float("nan"),
             "error": info["energy"]["energy_error"],
-            "peak": (peak[k], t[k]),
+            "peak": highest_peak(t, peak),
             "windows": windows(t, force, peak, width),
             "series_end": t[-1],
         }
