@@ -112,11 +112,15 @@ TangentialForce tangential_spring_force(const ContactLaw& law, const Vec3& n, do
     tangential.setZero();
     return out;
   }
-  // keep the stored tangential force in the current tangent plane, with its magnitude
-  const double old_mag = tangential.norm();
-  tangential -= tangential.dot(n) * n;
-  const double in_plane = tangential.norm();
-  if (in_plane > 0.0) tangential *= old_mag / in_plane;
+  // keep the stored tangential force in the current tangent plane, with its magnitude (a new
+  // contact's is zero and stays so: its two square roots are skipped)
+  const double old_sq = tangential.squaredNorm();
+  if (old_sq > 0.0) {
+    const double old_mag = std::sqrt(old_sq);
+    tangential -= tangential.dot(n) * n;
+    const double in_plane = tangential.norm();
+    if (in_plane > 0.0) tangential *= old_mag / in_plane;
+  }
 
   // the spring stretches by the tangential displacement over the step just taken; a new
   // contact has existed for `part` of it: only that much stretch counts (a contact that no
@@ -126,17 +130,17 @@ TangentialForce tangential_spring_force(const ContactLaw& law, const Vec3& n, do
   // an elastic-perfectly-plastic slider: a cap that shrank (the normal force fell) first
   // brings the spring down to it; then the step's stretch loads the spring, and what goes
   // past the cap slides at the cap.
+  // (compared as squares: the magnitudes' square roots are needed only where the cap acts)
   const double cap = law.friction * normal_force;
+  const double cap_sq = cap * cap;
   const Vec3 applied = tangential;  // the force of the last step, turned with the contact
-  double mag = tangential.norm();
-  if (mag > cap) {
-    tangential *= cap / mag;
+  if (tangential.squaredNorm() > cap_sq) {
+    tangential *= cap / tangential.norm();
     out.slipping = true;
   }
   tangential -= kt * stretch;
-  mag = tangential.norm();
-  if (mag > cap) {
-    tangential *= cap / mag;
+  if (tangential.squaredNorm() > cap_sq) {
+    tangential *= cap / tangential.norm();
     out.slipping = true;
     out.sliding = true;
   }

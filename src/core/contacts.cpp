@@ -100,24 +100,29 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   const std::size_t end = candidates.size();
   // spheres (r1 = 0) touch along their centre line: no axes, no closest-point search
   const bool spheres = !(shape_.r1 > 0.0);
+  auto pair_contact = [&](const CandidatePair& p) {
+    if (floes.fixed[p.a] && floes.fixed[p.b]) return;
+    if (spheres) {
+      const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], shifted_in_y(floes.position[p.b], p.shift_y),
+                                                      shape_.r2, shape_.r2);
+      if (g.touching) out.push_back({p.a, p.b, false, p.shift_y, g, {}, {}});
+      return;
+    }
+    const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
+    const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y), floe_axis(floes.orientation[p.b]), shape_.r1};
+    const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
+    if (g.touching) out.push_back({p.a, p.b, false, p.shift_y, g, {}, {}});
+  };
+  if (!barrier_x_) {
+    // no barrier: the candidates alone, in their order (a floe without any costs nothing;
+    // in a loose layer most floes have none)
+    for (const CandidatePair& p : candidates) pair_contact(p);
+    return;
+  }
   // in slot order: a's floe contacts (sorted by b), then a's barrier contact
   for (std::uint32_t a = first; a < last; ++a) {
-    for (; k < end && candidates[k].a == a; ++k) {
-      const CandidatePair& p = candidates[k];
-      if (floes.fixed[p.a] && floes.fixed[p.b]) continue;
-      if (spheres) {
-        const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], shifted_in_y(floes.position[p.b], p.shift_y),
-                                                        shape_.r2, shape_.r2);
-        if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
-        continue;
-      }
-      const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
-      const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y),
-                        floe_axis(floes.orientation[p.b]), shape_.r1};
-      const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
-      if (g.touching) out.push_back({a, p.b, false, p.shift_y, g, {}, {}});
-    }
-    if (barrier_x_ && !floes.fixed[a] &&
+    for (; k < end && candidates[k].a == a; ++k) pair_contact(candidates[k]);
+    if (!floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
       const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
@@ -211,6 +216,13 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
   };
   std::array<Spread, 2 * FaceQuadrature::count + 1> spread_points;
   int spread_count = 0;
+  // without the face manifold (every contact of spheres, and most of a pile's) only the single
+  // point presses: the resultant's direction is its normal and the centre of pressure its
+  // point, taken as they are instead of from the sums (which give them back only to
+  // round-off, through a square root and four divisions), and no spread holds a twist
+  const double face_weight = 1.0 - g.share;
+  const bool one_point = !(face_weight > 0.0 && r1 > 0.0);
+  Vec3 single_arm = Vec3::Zero();
   auto press = [&](const Vec3& x, const Vec3& n, double overlap, double weight, int bit) {
     rec.touching |= std::uint64_t{1} << bit;
     const Vec3 arm = x - ca;
@@ -225,9 +237,13 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
       damping += dv;
       damping_torque += arm.cross(dv);
     }
-    normal_sum += fv;
-    pressure_moment += f.force * arm;
-    spread_points[spread_count++] = {arm, f.force};
+    if (one_point) {
+      single_arm = arm;
+    } else {
+      normal_sum += fv;
+      pressure_moment += f.force * arm;
+      spread_points[spread_count++] = {arm, f.force};
+    }
     normal_total += f.force;
     r.elastic_energy += f.elastic_energy;
     r.abs_power += std::abs(f.force * un);
@@ -240,8 +256,7 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
   // the face manifold, weight 1 - s, and its energy at full weight
   double face_energy = 0.0;
   Vec3 couple_a = Vec3::Zero(), couple_b = Vec3::Zero();  // torque_on_a, torque_on_b parts
-  const double face_weight = 1.0 - g.share;
-  if (face_weight > 0.0 && r1 > 0.0) {
+  if (!one_point) {
     const Eigen::Matrix3d ra = floes.orientation[c.a].toRotationMatrix();
     const FaceManifold m =
         c.barrier ? barrier_face_manifold(ca, ra, r1, r2, *barrier_x_, k_n, face_weight)
@@ -271,9 +286,10 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
   // the contact's tangential spring, at the centre of pressure, in the plane across the
   // resultant normal force and capped by it; a contact that no longer presses lets it go
   if (law_.stiffness_t > 0.0 && (normal_total > 0.0 || tangential.squaredNorm() > 0.0)) {
-    const double resultant = normal_sum.norm();
-    const Vec3 n = resultant > 0.0 ? Vec3(normal_sum / resultant) : g.normal;
-    const Vec3 arm = normal_total > 0.0 ? Vec3(pressure_moment / normal_total) : Vec3(0.5 * (cb - ca));
+    const double resultant = one_point ? normal_total : normal_sum.norm();
+    const Vec3 n = resultant > 0.0 ? (one_point ? g.single.normal : Vec3(normal_sum / resultant)) : g.normal;
+    const Vec3 arm = normal_total > 0.0 ? (one_point ? single_arm : Vec3(pressure_moment / normal_total))
+                                        : Vec3(0.5 * (cb - ca));
     const Vec3 x = ca + arm;
     const Vec3 step_velocity =
         vb_step + wb_step.cross(x - cb) - (floes.velocity[c.a] + floes.angular_velocity[c.a].cross(arm));
