@@ -95,7 +95,7 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
           if (j <= i) continue;
           const Vec3 d = positions[j] - positions[i];
           // nearest periodic image in y
-          const double shift = -width_ * image_turns(d.y() / width_);
+          const double shift = image_shift(d.y(), width_);
           const double dy = d.y() + shift;
           if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
             out.push_back({static_cast<std::uint32_t>(i), j, shift});

@@ -22,6 +22,14 @@ struct CandidatePair {
 // rounding instruction, and the call was 2% of a sphere layer's step)
 inline double image_turns(double x) { return std::abs(x) < 0.5 ? std::copysign(0.0, x) : std::round(x); }
 
+// the shift that brings b (dy = y_b - y_a) to a's nearest image, -width image_turns(dy / width),
+// to the bit. A pair less than a quarter of the width apart in y is not across the seam: its
+// quotient is below 1/2 whatever the rounding, so image_turns would give a zero with y's sign,
+// and the division is skipped
+inline double image_shift(double dy, double width) {
+  return std::abs(dy) < 0.25 * width ? -width * std::copysign(0.0, dy) : -width * image_turns(dy / width);
+}
+
 class BroadPhase {
  public:
   // reach: centre distance below which two floes may touch (sum of outer radii), m;

@@ -29,11 +29,23 @@ bool NeighbourList::must_rebuild(const std::vector<Vec3>& positions,
   if (skin_ <= 0.0 || n != reference_.size() || ids != ids_) return true;
   // Each floe within half the skin of where it was: a pair now within reach was within
   // reach + skin then. A little short of half, so that round-off in the distances cannot
-  // lose a pair; a non-finite position fails the comparison and rebuilds.
+  // lose a pair; a non-finite position fails the comparison and rebuilds. A floe that crossed
+  // the periodic seam has moved by its displacement's nearest image, not by the width: the
+  // pairs' distances are between nearest images, which the wrap does not change (in a pile of
+  // 10^4 floes, some floe crosses the seam every few steps, and each crossing rebuilt the list)
   const double limit2 = 0.2401 * skin_ * skin_;  // (0.49 skin)^2
   const Vec3* x = positions.data();
   const Vec3* x0 = reference_.data();
-  auto moved_far = [x, x0, limit2](std::size_t i) { return !((x[i] - x0[i]).squaredNorm() <= limit2); };
+  const double width = width_;
+  auto moved_far = [x, x0, limit2, width](std::size_t i) {
+    const Vec3 d = x[i] - x0[i];
+    if (d.squaredNorm() <= limit2) return false;
+    // moved far, or across the seam: the nearest image's |dy|, without a branch (exact while
+    // |dy| < 1.5 width, more beyond, never less, which can only rebuild once more)
+    const double ady = std::abs(d.y());
+    const double dy = std::min(ady, width - ady);
+    return !(d.x() * d.x() + dy * dy + d.z() * d.z() <= limit2);
+  };
   bool far = false;
   if (parallel_loop(n)) {  // as PANCAKE_FOR_EACH_INDEX, with a reduction
 #pragma omp parallel for schedule(static) reduction(|| : far)
@@ -55,17 +67,13 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
                            std::vector<CandidatePair>& out) const {
   // the grid's own test (BroadPhase::pairs_of), term for term: the same pairs and shifts
   const double reach2 = reach_ * reach_;
-  // a pair less than a quarter of the width apart in y is not across the seam: its quotient
-  // is below 1/2 whatever the rounding, so image_turns gives a zero with y's sign, and the
-  // division can be skipped
-  const double quarter = 0.25 * width_;
+  const double width = width_;  // in a local: the stores into `out` might alias a member
   const CandidatePair* listed = listed_.data();
   const Vec3* x = positions.data();
   for (std::size_t k = first; k < last; ++k) {
     const CandidatePair& c = listed[k];
     const Vec3 d = x[c.b] - x[c.a];
-    const double shift = std::abs(d.y()) < quarter ? -width_ * std::copysign(0.0, d.y())
-                                                   : -width_ * image_turns(d.y() / width_);
+    const double shift = image_shift(d.y(), width);
     const double dy = d.y() + shift;
     if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
       out.push_back({c.a, c.b, shift, static_cast<std::uint32_t>(k)});

@@ -92,5 +92,26 @@ TEST(BroadPhase, ImageTurnsIsStdRoundToTheBit) {
   }
 }
 
+TEST(BroadPhase, ImageShiftIsTheDivisionsShiftToTheBit) {
+  // the shortcut for pairs less than a quarter of the width apart in y, against the shift
+  // from the division, sign of zero included; near the quarter, the seam, and past it
+  auto same_bits = [](double dy, double width) {
+    const double a = image_shift(dy, width), b = -width * image_turns(dy / width);
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
+  for (double width : {2.0, 8.75, 9.553352243015588, 100.0}) {
+    const double q = 0.25 * width;
+    for (double dy : {0.0, -0.0, 1e-300, -1e-300, q, -q, std::nextafter(q, 0.0), -std::nextafter(q, 0.0),
+                      std::nextafter(q, width), 0.5 * width, -0.5 * width, 0.7 * width, -0.7 * width, 1.5 * width})
+      EXPECT_TRUE(same_bits(dy, width)) << dy << " of " << width;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.6 * width, 1.6 * width);
+    for (int i = 0; i < 100000; ++i) {
+      const double dy = u(rng);
+      ASSERT_TRUE(same_bits(dy, width)) << dy << " of " << width;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pancake

@@ -81,6 +81,40 @@ TEST(NeighbourList, ReturnsTheGridsPairsAtEveryStepOfARandomWalk) {
   EXPECT_GT(list.rebuilds(), 1u);
 }
 
+TEST(NeighbourList, FloesCrossingTheSeamDoNotRebuildIt) {
+  // a layer drifting steadily in +y, 1 mm a step, crossing the seam all the time: the list
+  // keeps the grid's pairs and shifts at every step, and rebuilds only as often as the drift
+  // covers (a little under) half the skin, not once per crossing
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> ux(0.0, 25.0), uy(0.0, width), uz(-0.2, 0.2);
+  std::vector<Vec3> p(500);
+  std::vector<std::uint32_t> ids(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p[i] = Vec3(ux(rng), uy(rng), uz(rng));
+    ids[i] = static_cast<std::uint32_t>(i);
+  }
+  NeighbourList list(reach, width, skin);
+  BroadPhase grid(reach, width);
+  std::vector<CandidatePair> got, want;
+  const int steps = 400;
+  const double drift = 0.001;
+  int crossings = 0;
+  for (int s = 0; s < steps; ++s) {
+    for (auto& x : p) {
+      x.y() += drift;
+      if (x.y() >= width) ++crossings;
+      x.y() = wrap_periodic(x.y(), width);
+    }
+    list.find_pairs(p, ids, got);
+    grid.find_pairs(p, want);
+    expect_same_pairs(got, want, s);
+  }
+  // 0.4 m of drift across 8.75 m: about 23 floes cross, at about as many steps
+  EXPECT_GT(crossings, 10);
+  // the first build, then one per 0.049 m of drift (0.4 / 0.049 = 8.2)
+  EXPECT_LE(list.rebuilds(), static_cast<std::uint64_t>(1 + steps * drift / (0.49 * skin) + 1));
+}
+
 TEST(NeighbourList, SeesAPairThatClosesInOneLongJump) {
   // a floe that moves farther than the skin in one step (a fast one, or a checkpoint restore)
   std::vector<Vec3> p = {Vec3(5.0, 4.0, 0.0), Vec3(8.0, 4.0, 0.0)};
