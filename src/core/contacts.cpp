@@ -25,7 +25,9 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
       mass_(mass),
       barrier_x_(barrier_x),
       parallel_cos_(parallel_cos),
-      neighbours_(2.0 * shape.outer_radius(), width, skin_fraction * 2.0 * shape.outer_radius()) {}
+      neighbours_(2.0 * shape.outer_radius(), width, skin_fraction * 2.0 * shape.outer_radius()),
+      viscosity_one_free_(law.viscosity(mass.translational_mass)),
+      viscosity_two_free_(law.viscosity(0.5 * mass.translational_mass)) {}
 
 void ContactStage::find_contacts(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
@@ -105,13 +107,13 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     if (spheres) {
       const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], shifted_in_y(floes.position[p.b], p.shift_y),
                                                       shape_.r2, shape_.r2);
-      if (g.touching) out.push_back({p.a, p.b, false, p.shift_y, g, {}, {}});
+      if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
       return;
     }
     const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
     const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y), floe_axis(floes.orientation[p.b]), shape_.r1};
     const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
-    if (g.touching) out.push_back({p.a, p.b, false, p.shift_y, g, {}, {}});
+    if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
   };
   if (!barrier_x_) {
     // no barrier: the candidates alone, in their order (a floe without any costs nothing;
@@ -126,7 +128,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
       const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
-      if (g.touching) out.push_back({a, 0, true, 0.0, g, {}, {}});
+      if (g.touching) out.emplace_back(a, 0u, true, 0.0, g, ContactResult{}, ContactRecord{});
     }
   }
 }
@@ -163,8 +165,9 @@ std::vector<ContactRecord>::const_iterator find_record(const std::vector<Contact
                           history.begin() + static_cast<std::ptrdiff_t>(hi), key, record_less);
 }
 
-void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const std::vector<Vec3>& velocity,
-                                    const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint) {
+template <class Velocities>
+void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt,
+                                    std::size_t& hint) {
   const ContactGeometry& g = c.geometry;
   ContactResult& r = c.result;
   r = ContactResult{};
@@ -188,18 +191,19 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
   }
 
   const Vec3 ca = floes.position[c.a];
-  const Vec3 va = velocity[c.a], wa = angular_velocity[c.a];
+  Vec3 va, wa;
+  velocities(c.a, va, wa);
   Vec3 cb = ca, vb = Vec3::Zero(), wb = Vec3::Zero(), vb_step = Vec3::Zero(), wb_step = Vec3::Zero();
-  double m_eff = mass_.translational_mass;
+  // the dashpot's viscosity for the effective mass: m against a fixed floe or the wall, m/2
+  // between two free floes (each a square root, taken once in the constructor)
+  double viscosity = viscosity_one_free_;
   if (!c.barrier) {
     cb = shifted_in_y(floes.position[c.b], c.shift_y);
-    vb = velocity[c.b];
-    wb = angular_velocity[c.b];
+    velocities(c.b, vb, wb);
     vb_step = floes.velocity[c.b];
     wb_step = floes.angular_velocity[c.b];
-    if (!floes.fixed[c.a] && !floes.fixed[c.b]) m_eff = 0.5 * mass_.translational_mass;
+    if (!floes.fixed[c.a] && !floes.fixed[c.b]) viscosity = viscosity_two_free_;
   }
-  const double viscosity = law_.viscosity(m_eff);
   const double k_n = law_.stiffness_n;
   const double r1 = shape_.r1, r2 = shape_.r2;
 
@@ -355,11 +359,28 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const st
 
 void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                                 const std::vector<Vec3>& angular_velocity, double dt) {
+  evaluate_forces(floes, velocity, angular_velocity, dt);
+  sum_forces(floes);
+}
+
+void ContactStage::evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
+                                   const std::vector<Vec3>& angular_velocity, double dt) {
+  const Vec3* v = velocity.data();
+  const Vec3* w = angular_velocity.data();
+  evaluate_blocks(floes, [v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+}
+
+void ContactStage::evaluate_forces(const FloeArrays& floes, const VelocityPredictor& predicted, double dt) {
+  evaluate_blocks(floes, predicted, dt);
+}
+
+template <class Velocities>
+void ContactStage::evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt) {
   // each contact's forces on their own, each block on the thread that found it
   const std::size_t nb = blocks_.size();
   auto evaluate_block = [&](std::vector<Active>& block) {
     std::size_t hint = 0;
-    for (Active& c : block) evaluate_contact(c, floes, velocity, angular_velocity, dt, hint);
+    for (Active& c : block) evaluate_contact(c, floes, velocities, dt, hint);
   };
   if (nb == 1) {
     evaluate_block(blocks_[0]);
@@ -371,8 +392,10 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
       block_seconds_[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
+}
 
-  // then summed into the floes and the step's totals in contact order, as one thread would:
+void ContactStage::sum_forces(FloeArrays& floes) {
+  // summed into the floes and the step's totals in contact order, as one thread would:
   // the bits do not depend on the thread count
   stats_ = ContactStepStats{};
   next_history_.clear();

@@ -72,6 +72,14 @@ class ContactStage {
   // angular_velocity are the floes' velocities at the time of the force evaluation
   void apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                     const std::vector<Vec3>& angular_velocity, double dt);
+  // apply_forces in its two halves: each contact's forces from the floes' velocities (the
+  // arrays, or predicted for the contact's two floes only, from the forces still in `floes`),
+  // then their sum into floes.force/torque (cleared in between, if the caller wishes) and the
+  // history
+  void evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
+                       const std::vector<Vec3>& angular_velocity, double dt);
+  void evaluate_forces(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
+  void sum_forces(FloeArrays& floes);
 
   // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
   // act through: the one that closed this step (now) and the one that opens the next (later).
@@ -119,8 +127,11 @@ class ContactStage {
   // the forces of contact c into its result and its record; hint: where the last contact
   // this thread evaluated found its record (contacts and records are both in id order, so the
   // next one is usually just after it)
-  void evaluate_contact(Active& c, const FloeArrays& floes, const std::vector<Vec3>& velocity,
-                        const std::vector<Vec3>& angular_velocity, double dt, std::size_t& hint);
+  // velocities(i, v, w): floe i's velocity and angular velocity at the force evaluation
+  template <class Velocities>
+  void evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt, std::size_t& hint);
+  template <class Velocities>
+  void evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt);
   // the contacts of floes [first, last), whose candidate pairs (in order) are given, into out,
   // in slot order
   void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
@@ -142,6 +153,7 @@ class ContactStage {
   std::optional<double> barrier_x_;
   double parallel_cos_;
   NeighbourList neighbours_;
+  double viscosity_one_free_, viscosity_two_free_;  // law_.viscosity(m), law_.viscosity(m / 2)
   // This step's contacts in blocks, one per thread: block t holds the contacts of the floes
   // in slots [block_floes_[t], block_floes_[t + 1]), found from their candidate pairs
   // (block_candidates_[t]), in slot order, so that the blocks in turn are all contacts in

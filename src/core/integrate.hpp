@@ -26,6 +26,51 @@ struct MassModel {
   bool isotropic() const { return inertia.x() == inertia.z() && inertia.y() == inertia.z(); }
 };
 
+// v(n+1) and w(n+1) predicted from v(n+1/2) by half a kick h with the last forces (to second
+// order), for the dashpots and the drag; a fixed floe's are zero. One floe at a time, so that
+// the whole-array pass (World) and a contact asking for its two floes only give the same bits
+struct VelocityPredictor {
+  VelocityPredictor(const FloeArrays& floes, const MassModel& mass, double h)
+      : fixed(floes.fixed.data()),
+        velocity(floes.velocity.data()),
+        angular_velocity(floes.angular_velocity.data()),
+        force(floes.force.data()),
+        torque(floes.torque.data()),
+        orientation(floes.orientation.data()),
+        inertia(mass.inertia),
+        h(h),
+        h_inv_m(h * (1.0 / mass.translational_mass)),
+        h_inv_i(h / mass.inertia.z()),
+        isotropic(mass.isotropic()) {}
+
+  void operator()(std::size_t i, Vec3& v, Vec3& w) const {
+    if (fixed[i]) {
+      v.setZero();
+      w.setZero();
+      return;
+    }
+    v = velocity[i] + h_inv_m * force[i];
+    if (isotropic) {
+      w = angular_velocity[i] + h_inv_i * torque[i];
+      return;
+    }
+    const Quat& q = orientation[i];
+    const Vec3 wb = q.conjugate() * angular_velocity[i];
+    const Vec3 t = q.conjugate() * torque[i];
+    const Vec3 alpha = (t - wb.cross(inertia.cwiseProduct(wb))).cwiseQuotient(inertia);
+    w = angular_velocity[i] + h * (q * alpha);
+  }
+
+  // the arrays' addresses (Eigen's packet stores may alias anything: in a loop through
+  // `floes` every iteration would load them again)
+  const std::uint8_t* fixed;
+  const Vec3 *velocity, *angular_velocity, *force, *torque;
+  const Quat* orientation;
+  Vec3 inertia;
+  double h, h_inv_m, h_inv_i;
+  bool isotropic;
+};
+
 // v += h F / m and the rotational kick of the scheme; fixed floes stay still
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h);
 

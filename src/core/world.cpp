@@ -145,6 +145,7 @@ World::World(const Scene& scene)
     effects_.push_back(std::make_unique<Buoyancy>(*scene.water, shape_, wave_, g));
   }
   if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave_));
+  for (const auto& e : effects_) predict_all_ = predict_all_ || e->needs_velocities();
   if (scene.inflow) {
     const double h_eq = scene.water ? equilibrium_height(shape_, scene.water->density) : 0.0;
     inflow_ = std::make_unique<Inflow>(*scene.inflow, scene.domain.width, shape_, wave_, h_eq, scene.run.seed);
@@ -171,9 +172,13 @@ void World::step() {
 
 void World::compute_forces() {
   find_contacts();
-  predict_velocities();
+  // the contacts are evaluated before the forces are cleared: unless an effect (drag) needs
+  // every floe's predicted velocity, each contact predicts those of its two floes from their
+  // last forces (the same numbers as the whole-array pass; a loose layer has few contacts)
+  if (predict_all_) predict_velocities();
+  evaluate_contacts();
   clear_forces();
-  contact_forces();
+  sum_contacts();
   apply_effects();
 }
 
@@ -222,38 +227,10 @@ void World::predict_velocities() {
   const std::size_t n = floes_.size();
   predicted_velocity_.resize(n);
   predicted_angular_velocity_.resize(n);
-  const double h = 0.5 * dt_.chosen;
-  const double inv_m = 1.0 / mass_.translational_mass;
-  const bool isotropic = mass_.isotropic();
-  const double h_inv_i = h / mass_.inertia.z();
-  const double h_inv_m = h * inv_m;
-  // the arrays' addresses in locals (Eigen's packet stores may alias anything)
-  const std::uint8_t* fixed = floes_.fixed.data();
-  const Vec3* velocity = floes_.velocity.data();
-  const Vec3* angular_velocity = floes_.angular_velocity.data();
-  const Vec3* force = floes_.force.data();
-  const Vec3* torque = floes_.torque.data();
-  const Quat* orientation = floes_.orientation.data();
+  const VelocityPredictor predict(floes_, mass_, 0.5 * dt_.chosen);
   Vec3* v_out = predicted_velocity_.data();
   Vec3* w_out = predicted_angular_velocity_.data();
-  const Vec3 inertia = mass_.inertia;
-  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
-    if (fixed[i]) {
-      v_out[i].setZero();
-      w_out[i].setZero();
-      continue;
-    }
-    v_out[i] = velocity[i] + h_inv_m * force[i];
-    if (isotropic) {
-      w_out[i] = angular_velocity[i] + h_inv_i * torque[i];
-      continue;
-    }
-    const Quat& q = orientation[i];
-    const Vec3 w = q.conjugate() * angular_velocity[i];
-    const Vec3 t = q.conjugate() * torque[i];
-    const Vec3 alpha = (t - w.cross(inertia.cwiseProduct(w))).cwiseQuotient(inertia);
-    w_out[i] = angular_velocity[i] + h * (q * alpha);
-  });
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { predict(i, v_out[i], w_out[i]); });
   times_.integrate += seconds_since(t0);
 }
 
@@ -262,10 +239,20 @@ void World::clear_forces() {
   for (auto& t : floes_.torque) t.setZero();
 }
 
-void World::contact_forces() {
+void World::evaluate_contacts() {
   if (!contacts_) return;
   const auto t0 = Clock::now();
-  contacts_->apply_forces(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen);
+  if (predict_all_)
+    contacts_->evaluate_forces(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen);
+  else
+    contacts_->evaluate_forces(floes_, VelocityPredictor(floes_, mass_, 0.5 * dt_.chosen), dt_.chosen);
+  times_.contact_forces += seconds_since(t0);
+}
+
+void World::sum_contacts() {
+  if (!contacts_) return;
+  const auto t0 = Clock::now();
+  contacts_->sum_forces(floes_);
   times_.contact_forces += seconds_since(t0);
 }
 
@@ -287,8 +274,9 @@ void World::apply_effects() {
     PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { surface[i] = wave.sample(position[i].x(), t); });
     sampling = seconds_since(t0);
   }
-  const EffectContext ctx{t, dt_.chosen, &mass_, &predicted_velocity_, &predicted_angular_velocity_,
-                          &covered_, scene_.water ? &surface_ : nullptr};
+  const EffectContext ctx{t, dt_.chosen, &mass_, predict_all_ ? &predicted_velocity_ : nullptr,
+                          predict_all_ ? &predicted_angular_velocity_ : nullptr, &covered_,
+                          scene_.water ? &surface_ : nullptr};
   for (std::size_t e = 0; e < effects_.size(); ++e) {
     const auto t0 = Clock::now();
     effects_[e]->apply(ctx, floes_);

@@ -56,6 +56,10 @@ class World {
   explicit World(const Scene& scene);
 
   void step();
+  // every floe's velocity predicted in one pass each step even where no effect needs it (where
+  // one does, drag, it always is): the contacts then read it instead of predicting their
+  // floes' own. The same bits either way; for tests, which compare the two
+  void predict_every_floe() { predict_all_ = true; }
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -94,7 +98,8 @@ class World {
   void find_contacts();
   void predict_velocities();
   void clear_forces();
-  void contact_forces();
+  void evaluate_contacts();  // each contact's forces, from the floes' velocities
+  void sum_contacts();       // into the floes, in contact order
   void apply_effects();
   void integrate_velocities();
   void update_ledger();
@@ -119,6 +124,7 @@ class World {
   double previous_potential_ = 0.0;
   // velocities at the force evaluation, predicted from the half step with the last forces
   std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;
+  bool predict_all_ = false;  // an effect needs every floe's predicted velocity (drag)
   std::vector<std::uint8_t> covered_;  // per floe: another floe pressed under it
   Wave wave_;                             // the water's wave (calm: height 0)
   std::vector<Wave::Sample> surface_;     // per floe: the wave at its x, for this step's effects

@@ -265,6 +265,51 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
 // from the start (two layers, the upper one resting half on four floes of the lower, every
 // floe tilted and moving a little) must step to the same bits on any number of threads,
 // wherever the cuts fall, and when the count changes between steps (as run.threads = 0 does).
+TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
+  // Without drag each contact predicts its two floes' velocities at the force evaluation from
+  // their last forces, before the step clears them; with it one pass predicts every floe's.
+  // A pressed two-layer pile under gravity, tilted and spinning disks (the full rotational
+  // prediction), one floe fixed: the two give the same bits at every step. Spheres too (the
+  // isotropic prediction).
+  for (double diameter : {1.0, 0.167}) {
+    auto pile = [diameter] {
+      Scene s = contact_scene(0.25, 0.35, 1.0);
+      s.floes.diameter = diameter;
+      GravityConfig g;
+      s.gravity = g;
+      const double spacing = 0.985 * diameter;
+      for (int layer = 0; layer < 2; ++layer)
+        for (int i = 0; i < 6; ++i)
+          for (int j = 0; j < 6; ++j) {
+            const double k = 6 * j + i + 50 * layer;
+            const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), 0.16 * layer};
+            const Vec3d v{0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.02 * std::sin(0.4 * k)};
+            const Vec3d n{0.05 * std::sin(2.1 * k), 0.05 * std::cos(0.7 * k), 1.0};
+            s.floes.place.push_back(floe_at(p, v, n, k == 7, {0.3 * std::cos(k), 0.2 * std::sin(k), 0.5}));
+          }
+      return s;
+    };
+    World per_contact(pile()), whole_pass(pile());
+    whole_pass.predict_every_floe();
+    std::size_t most = 0;
+    for (int step = 0; step < 120; ++step) {
+      per_contact.step();
+      whole_pass.step();
+      most = std::max(most, per_contact.contact_stats()->contacts);
+      const FloeArrays& a = per_contact.floes();
+      const FloeArrays& b = whole_pass.floes();
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.velocity[i], b.velocity[i]) << "floe " << i << ", step " << step << ", diameter " << diameter;
+        ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "floe " << i << ", step " << step;
+        ASSERT_EQ(a.position[i], b.position[i]) << "floe " << i << ", step " << step;
+      }
+      ASSERT_EQ(per_contact.ledger().dissipated_normal, whole_pass.ledger().dissipated_normal) << "step " << step;
+    }
+    EXPECT_GT(most, 36u) << "diameter " << diameter;  // the layers press on each other
+    EXPECT_GT(per_contact.ledger().dissipated_normal, 0.0);
+  }
+}
+
 TEST(ContactBlocks, SameBitsForAnyThreadCount) {
 #ifndef _OPENMP
   GTEST_SKIP() << "built without OpenMP: one thread only";

@@ -17,6 +17,7 @@ class Drag final : public Effect {
   Drag(const DragConfig& drag, double water_density, const FloeShape& shape, const Wave& wave);
   std::string name() const override { return "drag"; }
   LedgerTerm ledger_term() const override { return LedgerTerm::drag; }
+  bool needs_velocities() const override { return true; }
   void apply(const EffectContext& ctx, FloeArrays& floes) override;
   double power(const FloeArrays& floes) const override;
 

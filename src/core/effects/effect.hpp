@@ -33,6 +33,9 @@ class Effect {
   virtual ~Effect() = default;
   virtual std::string name() const = 0;
   virtual LedgerTerm ledger_term() const = 0;
+  // whether apply reads the velocities at the force evaluation (ctx.velocity and
+  // ctx.angular_velocity, every floe's, predicted by half a kick); else they are null
+  virtual bool needs_velocities() const { return false; }
   // add this effect's forces and torques to floes.force / floes.torque
   virtual void apply(const EffectContext& ctx, FloeArrays& floes) = 0;
   // potential energy (J), for LedgerTerm::potential
