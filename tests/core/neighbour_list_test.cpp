@@ -26,15 +26,25 @@ void expect_same_pairs(const std::vector<CandidatePair>& got, const std::vector<
   }
 }
 
+// 500 floes at random over 25 m x the width, ids 0..499
+struct RandomLayer {
+  std::vector<Vec3> p = std::vector<Vec3>(500);
+  std::vector<std::uint32_t> ids = std::vector<std::uint32_t>(500);
+  explicit RandomLayer(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> ux(0.0, 25.0), uy(0.0, width), uz(-0.2, 0.2);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p[i] = Vec3(ux(rng), uy(rng), uz(rng));
+      ids[i] = static_cast<std::uint32_t>(i);
+    }
+  }
+};
+
 TEST(NeighbourList, ReturnsTheGridsPairsAtEveryStepOfARandomWalk) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(0.0, 25.0), uy(0.0, width), uz(-0.2, 0.2), step(-0.004, 0.004);
-  std::vector<Vec3> p(500);
-  std::vector<std::uint32_t> ids(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p[i] = Vec3(ux(rng), uy(rng), uz(rng));
-    ids[i] = static_cast<std::uint32_t>(i);
-  }
+  RandomLayer layer(rng);
+  std::vector<Vec3>& p = layer.p;
+  std::vector<std::uint32_t>& ids = layer.ids;
+  std::uniform_real_distribution<double> step(-0.004, 0.004);
   NeighbourList list(reach, width, skin);
   BroadPhase grid(reach, width);
   std::vector<CandidatePair> got, want;
@@ -86,13 +96,9 @@ TEST(NeighbourList, FloesCrossingTheSeamDoNotRebuildIt) {
   // keeps the grid's pairs and shifts at every step, and rebuilds only as often as the drift
   // covers (a little under) half the skin, not once per crossing
   std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> ux(0.0, 25.0), uy(0.0, width), uz(-0.2, 0.2);
-  std::vector<Vec3> p(500);
-  std::vector<std::uint32_t> ids(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p[i] = Vec3(ux(rng), uy(rng), uz(rng));
-    ids[i] = static_cast<std::uint32_t>(i);
-  }
+  RandomLayer layer(rng);
+  std::vector<Vec3>& p = layer.p;
+  const std::vector<std::uint32_t>& ids = layer.ids;
   NeighbourList list(reach, width, skin);
   BroadPhase grid(reach, width);
   std::vector<CandidatePair> got, want;
