@@ -43,7 +43,8 @@ struct VelocityPredictor {
         h_inv_i(h / mass.inertia.z()),
         isotropic(mass.isotropic()) {}
 
-  void operator()(std::size_t i, Vec3& v, Vec3& w) const {
+  // (always inlined: called once per floe in the pass, where a call costs more than the body)
+  [[gnu::always_inline]] void operator()(std::size_t i, Vec3& v, Vec3& w) const {
     if (fixed[i]) {
       v.setZero();
       w.setZero();
