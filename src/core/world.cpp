@@ -227,7 +227,7 @@ void World::predict_velocities() {
   const std::size_t n = floes_.size();
   predicted_velocity_.resize(n);
   predicted_angular_velocity_.resize(n);
-  const VelocityPredictor predict(floes_, mass_, 0.5 * dt_.chosen);
+  const VelocityPredictor predict = velocity_predictor();
   Vec3* v_out = predicted_velocity_.data();
   Vec3* w_out = predicted_angular_velocity_.data();
   PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { predict(i, v_out[i], w_out[i]); });
@@ -245,7 +245,7 @@ void World::evaluate_contacts() {
   if (predict_all_)
     contacts_->evaluate_forces(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen);
   else
-    contacts_->evaluate_forces(floes_, VelocityPredictor(floes_, mass_, 0.5 * dt_.chosen), dt_.chosen);
+    contacts_->evaluate_forces(floes_, velocity_predictor(), dt_.chosen);
   times_.contact_forces += seconds_since(t0);
 }
 

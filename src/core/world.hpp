@@ -97,6 +97,8 @@ class World {
   void apply_boundaries();
   void find_contacts();
   void predict_velocities();
+  // half a kick with the last forces: the one prediction both the pass and the contacts use
+  VelocityPredictor velocity_predictor() const { return {floes_, mass_, 0.5 * dt_.chosen}; }
   void clear_forces();
   void evaluate_contacts();  // each contact's forces, from the floes' velocities
   void sum_contacts();       // into the floes, in contact order
