@@ -147,9 +147,11 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     Quat& q = orientation[i];
     if (scheme == RotationScheme::walton_braun) {
       // the body-frame angular velocity is carried through the turn; Euler's equations
-      // act in the kicks
+      // act in the kicks. The Cayley quaternion's scale 1/(1 + a²) goes with the product's
+      // normalisation, which takes no square root or division near unit
       const Vec3 w_body = q.conjugate() * angular_velocity[i];
-      q = (q * cayley_step(dt * w_body)).normalized();
+      const Quat p = q * cayley_unscaled(dt * w_body);
+      q.coeffs() = p.coeffs() * unit_quaternion_scale(p.coeffs().squaredNorm());
       angular_velocity[i] = q * w_body;
     } else {
       const Vec3 w_body = q.conjugate() * angular_velocity[i];

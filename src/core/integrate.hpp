@@ -10,6 +10,8 @@
 //   symmetry axis about L at |L|/Ixx, plus spin about the axis at (1/Izz - 1/Ixx) L_z).
 #pragma once
 
+#include <cmath>
+
 #include "core/scene.hpp"
 #include "core/state.hpp"
 
@@ -77,6 +79,18 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 
 // x += dt v and the orientation advanced over dt with the half-step angular velocity
 void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
+
+// 1/sqrt(n2), the factor that makes a quaternion of squared norm n2 a unit one. A turn of
+// w dt from a unit quaternion gives n2 - 1 of about (w dt)²/8, a few 1e-7 in a pile, and there
+// the series 1 - e/2 + 3e²/8 - 5e³/16 (e = n2 - 1) needs no square root or division; its next
+// term, 35e⁴/128, is under a fiftieth of an ulp of 1 while |e| < 2^-14, so the factor is as
+// close as 1.0 / std::sqrt(n2) (within an ulp, not to the bit). Further from unit, that is
+// what it takes
+inline double unit_quaternion_scale(double n2) {
+  const double e = n2 - 1.0;
+  if (std::abs(e) < 0x1p-14) return 1.0 + e * (-0.5 + e * (0.375 - 0.3125 * e));
+  return 1.0 / std::sqrt(n2);
+}
 
 // rotation quaternion for a body-frame rotation vector, central-difference (Cayley) form
 Quat cayley_step(const Vec3& body_rotation);

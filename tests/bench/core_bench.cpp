@@ -21,6 +21,7 @@
 #include "core/effects/drag.hpp"
 #include "core/effects/waves.hpp"
 #include "core/floe_shape.hpp"
+#include "core/integrate.hpp"
 #include "core/narrow_phase.hpp"
 #include "core/parallel.hpp"
 #include "core/placement.hpp"
@@ -321,6 +322,36 @@ void BM_Drag(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(floes.size()));
 }
 BENCHMARK(BM_Drag)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// the three integration passes of a step (half kick, drift, half kick) over 4000 floes with
+// spinning, tumbling state and fixed forces; range(0) 0: spheres (pancake's sphere limit, the
+// LAMMPS comparison's floes), 1: paper floes (Walton-Braun); items = floe-steps
+void BM_Integrate(benchmark::State& state) {
+  const bool disks = state.range(0) == 1;
+  const FloeShape s = disks ? paper_floe() : make_floe_shape(0.0, 0.167, 900.0);
+  const MassModel mass{s.mass, s.mass, s.inertia};
+  const std::size_t n = 4000;
+  FloeArrays floes;
+  floes.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 0.1 * static_cast<double>(i);
+    const Quat q(Eigen::AngleAxisd(a, Vec3(std::sin(a), std::cos(a), 2.0).normalized()));
+    floes.push_back(static_cast<std::uint32_t>(i), Vec3(0.2 * static_cast<double>(i), 1.0, 0.0), q,
+                    Vec3(0.3 * std::sin(a), 0.2, 0.0), Vec3(2.0 * std::cos(a), 1.0, 3.0 * std::sin(a)), false);
+    floes.force[i] = Vec3(1.0, -2.0, 0.5 * std::sin(a));
+    floes.torque[i] = Vec3(0.01, 0.02 * std::cos(a), -0.01);
+  }
+  const double dt = 1.2e-4;
+  for (auto _ : state) {
+    kick(floes, mass, RotationScheme::walton_braun, 0.5 * dt);
+    drift(floes, mass, RotationScheme::walton_braun, dt);
+    kick(floes, mass, RotationScheme::walton_braun, 0.5 * dt);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+  state.SetLabel(disks ? "paper floes" : "spheres");
+}
+BENCHMARK(BM_Integrate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Steps `world` once per iteration on range(0) threads; items = floe-steps
 void step_world(benchmark::State& state, World& world, const std::string& label) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -121,6 +122,23 @@ TEST(Cayley, KeepsUnitNormAndTurnsByTheRotationAngle) {
   EXPECT_NEAR(c.norm(), 1.0, 1e-15);
   // angle 4 atan(|r|/4) = |r| (1 - |r|^2/48 + ...)
   EXPECT_NEAR(c.angularDistance(Quat::Identity()), 4 * std::atan(rot.norm() / 4), 1e-15);
+}
+
+TEST(UnitQuaternionScale, IsTheInverseSquareRootToAnUlpNearUnitAndExactlyItFurtherOut) {
+  // near unit the series stands in for 1/sqrt(n2): its truncation (35e^4/128 < 2^-58 for
+  // |e| < 2^-14) and its rounding together stay within one ulp of 1 of the correctly rounded
+  // inverse square root (long double has 11 more bits than double here); further out it is the
+  // division by the square root, to the bit
+  const double ulp = std::nextafter(1.0, 2.0) - 1.0;
+  double worst = 0.0;
+  for (int k = -4000; k <= 4000; ++k) {
+    const double n2 = 1.0 + k * (0x1p-14 / 4000.0);
+    const long double exact = 1.0L / std::sqrt(static_cast<long double>(n2));
+    worst = std::max(worst, static_cast<double>(std::abs(unit_quaternion_scale(n2) - exact)));
+  }
+  EXPECT_LE(worst, ulp);
+  for (const double n2 : {1.0 + 0x1p-13, 1.0 - 0x1p-13, 0.5, 4.0, 1e-6}) EXPECT_EQ(unit_quaternion_scale(n2), 1.0 / std::sqrt(n2));
+  EXPECT_EQ(unit_quaternion_scale(1.0), 1.0);
 }
 
 TEST(SphereRotation, AFreeSphereTurnsAboutItsSpinByTheCayleyAngleEachStep) {
