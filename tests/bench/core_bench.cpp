@@ -410,5 +410,45 @@ void BM_WorldStep_Checkpoint(benchmark::State& state) {
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(1)->Iterations(1500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The narrow phase over every candidate pair of a checkpoint's state (PANCAKE_BENCH_RUN and
+// PANCAKE_BENCH_SCENE as above): the pairs within reach, each with its own separation hint as
+// the contact stage keeps them (filled by a first pass, outside the timing); items = pairs
+void BM_Narrow_Checkpoint(benchmark::State& state) {
+  const char* run = std::getenv("PANCAKE_BENCH_RUN");
+  const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
+  if (!run || !scene_file) {
+    state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
+    return;
+  }
+  const Scene scene = load_scene(scene_file);
+  const CheckpointState c = read_checkpoint(run);
+  World world(scene);
+  world.restore(c.world);
+  const FloeArrays& f = world.floes();
+  const FloeShape& s = world.shape();
+  NeighbourList list(2.0 * s.outer_radius(), scene.domain.width, 0.0);
+  std::vector<CandidatePair> pairs;
+  list.find_pairs(f.position, f.id, pairs);
+  const double parallel_cos = face_parallel_cos_for(scene.contact->face_angle, s);
+  std::vector<Vec3> separation(pairs.size(), Vec3::Zero());
+  std::int64_t touching = 0;
+  auto pass = [&] {
+    touching = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const CandidatePair& p = pairs[k];
+      const CoreDisk da{f.position[p.a], floe_axis(f.orientation[p.a]), s.r1};
+      const CoreDisk db{shifted_in_y(f.position[p.b], p.shift_y), floe_axis(f.orientation[p.b]), s.r1};
+      const ContactGeometry g = floe_floe_contact(da, s.r2, db, s.r2, parallel_cos, &separation[k]);
+      touching += g.touching ? 1 : 0;
+      benchmark::DoNotOptimize(g);
+    }
+  };
+  pass();
+  for (auto _ : state) pass();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+  state.SetLabel("pairs=" + std::to_string(pairs.size()) + " touching=" + std::to_string(touching));
+}
+BENCHMARK(BM_Narrow_Checkpoint)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace pancake
