@@ -60,14 +60,14 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
   // threads and are joined in slot order, so the list is the same for any thread count
   const int threads = n >= parallel_min_floes ? max_threads() : 1;
   if (static_cast<int>(per_thread_.size()) < threads) per_thread_.resize(threads);
-  for (auto& out : per_thread_) out.clear();  // OpenMP may start fewer threads than asked
+  for (auto& out : per_thread_) out.value.clear();  // OpenMP may start fewer threads than asked
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const int t = thread_index();
     const int nt = thread_count();
-    pairs_of(positions, n * t / nt, n * (t + 1) / nt, nx, per_thread_[t]);
+    pairs_of(positions, n * t / nt, n * (t + 1) / nt, nx, per_thread_[t].value);
   }
-  for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].begin(), per_thread_[t].end());
+  for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].value.begin(), per_thread_[t].value.end());
 }
 
 void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first, std::size_t last,

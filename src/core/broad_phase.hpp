@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "core/vec.hpp"
 
 namespace pancake {
@@ -52,7 +53,7 @@ class BroadPhase {
   double cell_x_ = 0.0;
   std::size_t ncells_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
-  std::vector<std::vector<CandidatePair>> per_thread_;
+  std::vector<Padded<std::vector<CandidatePair>>> per_thread_;
 };
 
 // y wrapped into [0, width)

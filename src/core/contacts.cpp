@@ -52,8 +52,8 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   for (std::size_t t = 1; t < nb; ++t)
     block_floes_[t] = std::clamp(static_cast<std::uint32_t>(block_share_[t] * static_cast<double>(n)), block_floes_[t - 1], n);
   auto find = [&](std::size_t t) {
-    neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t]);
-    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t], blocks_[t]);
+    neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value);
+    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value);
   };
   if (nb == 1) {
     find(0);
@@ -383,12 +383,12 @@ void ContactStage::evaluate_blocks(const FloeArrays& floes, const Velocities& ve
     for (Active& c : block) evaluate_contact(c, floes, velocities, dt, hint);
   };
   if (nb == 1) {
-    evaluate_block(blocks_[0]);
+    evaluate_block(blocks_[0].value);
   } else {
 #pragma omp parallel num_threads(static_cast<int>(nb))
     for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
       const auto t0 = std::chrono::steady_clock::now();
-      evaluate_block(blocks_[t]);
+      evaluate_block(blocks_[t].value);
       block_seconds_[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
@@ -399,8 +399,8 @@ void ContactStage::sum_forces(FloeArrays& floes) {
   // the bits do not depend on the thread count
   stats_ = ContactStepStats{};
   next_history_.clear();
-  for (const std::vector<Active>& block : blocks_)
-    for (const Active& c : block) sum_contact(c, floes);
+  for (const Padded<std::vector<Active>>& block : blocks_)
+    for (const Active& c : block.value) sum_contact(c, floes);
   history_.swap(next_history_);
 }
 

@@ -14,6 +14,7 @@
 #include "core/integrate.hpp"
 #include "core/narrow_phase.hpp"
 #include "core/neighbour_list.hpp"
+#include "core/parallel.hpp"
 #include "core/state.hpp"
 
 namespace pancake {
@@ -143,8 +144,8 @@ class ContactStage {
   void sum_contact(const Active& c, FloeArrays& floes);
   template <class F>
   void for_each_contact(F&& f) const {
-    for (const std::vector<Active>& block : blocks_)
-      for (const Active& c : block) f(c);
+    for (const Padded<std::vector<Active>>& block : blocks_)
+      for (const Active& c : block.value) f(c);
   }
 
   ContactLaw law_;
@@ -161,9 +162,9 @@ class ContactStage {
   // share no cache (on the 2-core machine a cache line takes ~250 ns from one to the other),
   // and handing contacts out in chunks to whichever thread came free moved most of them
   // across twice a step.
-  std::vector<std::vector<Active>> blocks_;
+  std::vector<Padded<std::vector<Active>>> blocks_;
   std::vector<std::uint32_t> block_floes_;
-  std::vector<std::vector<CandidatePair>> block_candidates_;
+  std::vector<Padded<std::vector<CandidatePair>>> block_candidates_;
   std::vector<double> block_share_;    // the cuts, as shares of the floes (nb + 1)
   std::vector<double> block_seconds_;  // what each block took to find and evaluate, s
   std::vector<double> block_next_share_;

@@ -32,6 +32,15 @@ inline int thread_count() {
 #endif
 }
 
+// a value on cache lines of its own, for what each thread writes in a vector of them: side by
+// side, two threads' containers would share a line, and every push_back writes the
+// container's end pointer (between the two cores of the machine this was measured on, a line
+// takes ~250 ns to move; in a pile's step the threads' pushes went back and forth ~10^5 times)
+template <class T>
+struct alignas(64) Padded {
+  T value;
+};
+
 // below this many floes a per-floe loop runs on one thread: starting threads would cost more
 // than the loop (results never depend on it: each floe is computed on its own)
 inline constexpr std::size_t parallel_min_floes = 256;

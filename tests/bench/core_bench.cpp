@@ -360,11 +360,24 @@ void step_world(benchmark::State& state, World& world, const std::string& label)
   omp_set_num_threads(static_cast<int>(state.range(0)));
 #endif
   std::int64_t floe_steps = 0;
+  const StageTimes before = world.stage_times();
   for (auto _ : state) {
     world.step();
     floe_steps += static_cast<std::int64_t>(world.floes().size());
   }
   state.SetItemsProcessed(floe_steps);
+  // each stage's wall time, ms a step (the rest of a step is the health of the state's checks
+  // and the clock readings around the stages)
+  const StageTimes& after = world.stage_times();
+  const double per_step = 1e3 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["find_ms"] = (after.find_contacts - before.find_contacts) * per_step;
+  state.counters["forces_ms"] = (after.contact_forces - before.contact_forces) * per_step;
+  double effects = 0.0;
+  for (std::size_t e = 0; e < after.effects.size(); ++e)
+    effects += after.effects[e].second - (e < before.effects.size() ? before.effects[e].second : 0.0);
+  state.counters["effects_ms"] = effects * per_step;
+  state.counters["integrate_ms"] = (after.integrate - before.integrate) * per_step;
+  state.counters["other_ms"] = (after.boundaries - before.boundaries + after.ledger - before.ledger) * per_step;
   state.SetLabel(label + "floes=" + std::to_string(world.floes().size()) + " threads=" + std::to_string(max_threads()));
 #ifdef _OPENMP
   omp_set_num_threads(threads_before);
