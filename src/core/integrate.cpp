@@ -3,10 +3,6 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "core/parallel.hpp"
 
 namespace pancake {
@@ -28,16 +24,6 @@ Quat axis_angle(const Vec3& axis_unit, double angle) {
 Quat cayley_unscaled(const Vec3& rotation) {
   const Vec3 a = 0.25 * rotation;
   return Quat(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
-}
-
-// out = {1/sqrt(x0), 1/sqrt(x1)}, each exactly as 1.0 / std::sqrt(x) rounds it
-inline void inverse_square_roots(double x0, double x1, double out[2]) {
-#if defined(__SSE2__)
-  _mm_storeu_pd(out, _mm_div_pd(_mm_set1_pd(1.0), _mm_sqrt_pd(_mm_set_pd(x1, x0))));
-#else
-  out[0] = 1.0 / std::sqrt(x0);
-  out[1] = 1.0 / std::sqrt(x1);
-#endif
 }
 
 }  // namespace
@@ -118,24 +104,40 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q). The Cayley
     // quaternion (1 - a², 2a)/(1 + a²) is a unit one, so its scale can go with the product's
     // normalisation: one square root and one division per floe instead of three divisions
-    // (the divisions were most of a sphere's step). Two floes at a time share one packed
-    // square root and one packed division, which cost about what one scalar each does; each
-    // lane is the same IEEE operation, so the bits are those of one floe at a time
+    // (the divisions were most of a sphere's step). Two floes at a time, one in each lane of
+    // packed operations, component by component: the product's sixteen multiplications take
+    // eight packed ones, with no shuffling within a quaternion, and the square root and the
+    // division are one packed each. Each lane is the same IEEE operations, so the bits are
+    // those of one floe at a time, and of any thread count
     const std::size_t pairs = (n + 1) / 2;
+    const double h = 0.25 * dt;
     PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, pairs, {
       const std::size_t i = 2 * j;
       const bool second = i + 1 < n;
-      const Quat p0 = cayley_unscaled(dt * angular_velocity[i]) * orientation[i];
-      const Quat p1 = second ? Quat(cayley_unscaled(dt * angular_velocity[i + 1]) * orientation[i + 1]) : Quat::Identity();
-      double scale[2];
-      inverse_square_roots(p0.coeffs().squaredNorm(), p1.coeffs().squaredNorm(), scale);
+      const std::size_t k = second ? i + 1 : i;  // a lone last floe fills both lanes
+      using Lanes = Eigen::Array2d;
+      const double* w0 = angular_velocity[i].data();
+      const double* w1 = angular_velocity[k].data();
+      const double* q0 = orientation[i].coeffs().data();  // x, y, z, w
+      const double* q1 = orientation[k].coeffs().data();
+      // a = w dt / 4; the Cayley quaternion times 1 + a²: (1 - a², 2a)
+      const Lanes ax = h * Lanes(w0[0], w1[0]), ay = h * Lanes(w0[1], w1[1]), az = h * Lanes(w0[2], w1[2]);
+      const Lanes cw = 1.0 - (ax * ax + ay * ay + az * az), cx = 2.0 * ax, cy = 2.0 * ay, cz = 2.0 * az;
+      const Lanes qx(q0[0], q1[0]), qy(q0[1], q1[1]), qz(q0[2], q1[2]), qw(q0[3], q1[3]);
+      // c q, Hamilton's product
+      const Lanes pw = cw * qw - cx * qx - cy * qy - cz * qz;
+      const Lanes px = cw * qx + cx * qw + cy * qz - cz * qy;
+      const Lanes py = cw * qy - cx * qz + cy * qw + cz * qx;
+      const Lanes pz = cw * qz + cx * qy - cy * qx + cz * qw;
+      const Lanes scale = 1.0 / (pw * pw + px * px + py * py + pz * pz).sqrt();
+      const Lanes ux = px * scale, uy = py * scale, uz = pz * scale, uw = pw * scale;
       if (!fixed[i]) {
         position[i] += dt * velocity[i];
-        orientation[i].coeffs() = p0.coeffs() * scale[0];
+        orientation[i].coeffs() << ux[0], uy[0], uz[0], uw[0];
       }
       if (second && !fixed[i + 1]) {
         position[i + 1] += dt * velocity[i + 1];
-        orientation[i + 1].coeffs() = p1.coeffs() * scale[1];
+        orientation[i + 1].coeffs() << ux[1], uy[1], uz[1], uw[1];
       }
     });
     return;
