@@ -463,5 +463,32 @@ void BM_Narrow_Checkpoint(benchmark::State& state) {
 }
 BENCHMARK(BM_Narrow_Checkpoint)->Unit(benchmark::kMicrosecond);
 
+// The neighbour list's rebuild on a checkpoint's state (PANCAKE_BENCH_RUN and
+// PANCAKE_BENCH_SCENE as above): the grid's pairs within reach and skin, as the contact stage
+// lists them; items = floes
+void BM_BroadPhase_Checkpoint(benchmark::State& state) {
+  const char* run = std::getenv("PANCAKE_BENCH_RUN");
+  const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
+  if (!run || !scene_file) {
+    state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
+    return;
+  }
+  const Scene scene = load_scene(scene_file);
+  const CheckpointState c = read_checkpoint(run);
+  World world(scene);
+  world.restore(c.world);
+  const FloeArrays& f = world.floes();
+  const double reach = 2.0 * world.shape().outer_radius();
+  BroadPhase grid(1.1 * reach, scene.domain.width);  // the contact stage's skin: 0.1 of the reach
+  std::vector<CandidatePair> pairs;
+  for (auto _ : state) {
+    grid.find_pairs(f.position, pairs);
+    benchmark::DoNotOptimize(pairs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(f.size()));
+  state.SetLabel("floes=" + std::to_string(f.size()) + " pairs=" + std::to_string(pairs.size()));
+}
+BENCHMARK(BM_BroadPhase_Checkpoint)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace pancake
