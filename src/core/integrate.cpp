@@ -9,13 +9,6 @@ namespace pancake {
 
 namespace {
 
-// Euler's equations, body frame: I dw/dt = T - w x (I w)
-inline Vec3 angular_acceleration(const Vec3& w, const Vec3& torque, const Vec3& inertia,
-                                 const Vec3& inverse_inertia) {
-  const Vec3 iw = inertia.cwiseProduct(w);
-  return (torque - w.cross(iw)).cwiseProduct(inverse_inertia);
-}
-
 Quat axis_angle(const Vec3& axis_unit, double angle) {
   return Quat(Eigen::AngleAxisd(angle, axis_unit));
 }
@@ -24,6 +17,69 @@ Quat axis_angle(const Vec3& axis_unit, double angle) {
 Quat cayley_unscaled(const Vec3& rotation) {
   const Vec3 a = 0.25 * rotation;
   return Quat(1.0 - a.squaredNorm(), 2.0 * a.x(), 2.0 * a.y(), 2.0 * a.z());
+}
+
+// Two floes at a time, one in each lane of packed operations, component by component: the
+// integration passes' arithmetic on three-vectors and quaternions, which one floe at a time
+// is mostly scalar (Eigen packs only whole pairs of components), in half the operations.
+// Each lane is the same IEEE operations, so the bits are those of one floe at a time, and of
+// any thread count.
+using Lanes = Eigen::Array2d;
+
+struct Vec3Lanes {
+  Lanes x, y, z;
+  // floes i and k of an array (k = i fills both lanes)
+  static Vec3Lanes load(const Vec3* a, std::size_t i, std::size_t k) {
+    return {Lanes(a[i].x(), a[k].x()), Lanes(a[i].y(), a[k].y()), Lanes(a[i].z(), a[k].z())};
+  }
+  Vec3 lane(int l) const { return {x[l], y[l], z[l]}; }
+  Vec3Lanes operator+(const Vec3Lanes& o) const { return {x + o.x, y + o.y, z + o.z}; }
+  Vec3Lanes operator-(const Vec3Lanes& o) const { return {x - o.x, y - o.y, z - o.z}; }
+  Vec3Lanes operator*(double s) const { return {s * x, s * y, s * z}; }
+  Vec3Lanes times(const Vec3& c) const { return {c.x() * x, c.y() * y, c.z() * z}; }  // componentwise
+  Vec3Lanes cross(const Vec3Lanes& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+};
+
+struct QuatLanes {
+  Lanes x, y, z, w;
+  static QuatLanes load(const Quat* q, std::size_t i, std::size_t k) {
+    return {Lanes(q[i].x(), q[k].x()), Lanes(q[i].y(), q[k].y()), Lanes(q[i].z(), q[k].z()),
+            Lanes(q[i].w(), q[k].w())};
+  }
+  void store(Quat& q, int l) const { q.coeffs() << x[l], y[l], z[l], w[l]; }
+  // q v q*, as Eigen turns a vector: v + 2w (u x v) + u x (2 u x v), u the vector part
+  Vec3Lanes rotate(const Vec3Lanes& v) const {
+    const Vec3Lanes u{x, y, z};
+    const Vec3Lanes uv2 = u.cross(v) * 2.0;
+    return v + Vec3Lanes{w * uv2.x, w * uv2.y, w * uv2.z} + u.cross(uv2);
+  }
+  // q* v q
+  Vec3Lanes rotate_back(const Vec3Lanes& v) const { return QuatLanes{-x, -y, -z, w}.rotate(v); }
+  // this (a, a vector part) on the right, Hamilton's product
+  QuatLanes times(const QuatLanes& c) const {
+    return {w * c.x + x * c.w + y * c.z - z * c.y, w * c.y - x * c.z + y * c.w + z * c.x,
+            w * c.z + x * c.y - y * c.x + z * c.w, w * c.w - x * c.x - y * c.y - z * c.z};
+  }
+  Lanes squared_norm() const { return x * x + y * y + z * z + w * w; }
+};
+
+// the Cayley quaternion times 1 + a², a = rotation/4, as cayley_unscaled
+QuatLanes cayley_unscaled(const Vec3Lanes& rotation) {
+  const Vec3Lanes a = rotation * 0.25;
+  return {2.0 * a.x, 2.0 * a.y, 2.0 * a.z, 1.0 - (a.x * a.x + a.y * a.y + a.z * a.z)};
+}
+
+// unit_quaternion_scale of both lanes
+Lanes unit_quaternion_scales(const Lanes& n2) {
+  const Lanes e = n2 - 1.0;
+  if ((e.abs() < 0x1p-14).all()) return 1.0 + e * (-0.5 + e * (0.375 - 0.3125 * e));
+  return {unit_quaternion_scale(n2[0]), unit_quaternion_scale(n2[1])};
+}
+
+// Euler's equations, body frame: I dw/dt = T - w x (I w)
+Vec3Lanes angular_acceleration(const Vec3Lanes& w, const Vec3Lanes& torque, const Vec3& inertia,
+                               const Vec3& inverse_inertia) {
+  return (torque - w.cross(w.times(inertia))).times(inverse_inertia);
 }
 
 }  // namespace
@@ -70,25 +126,39 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
     });
     return;
   }
-  // each floe on its own: any thread count gives the same bits
+  if (scheme == RotationScheme::walton_braun) {
+    // predictor-corrector on Euler's equations over the half step (body frame), two floes
+    // at a time (Vec3Lanes)
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
+      const std::size_t i = 2 * j;
+      const bool second = i + 1 < n;
+      const std::size_t k = second ? i + 1 : i;
+      const QuatLanes q = QuatLanes::load(orientation, i, k);
+      const Vec3Lanes w = q.rotate_back(Vec3Lanes::load(angular_velocity, i, k));
+      const Vec3Lanes t = q.rotate_back(Vec3Lanes::load(torque, i, k));
+      const Vec3Lanes w_pred = w + angular_acceleration(w, t, mass.inertia, inverse_inertia) * h;
+      const Vec3Lanes w_mid = (w + w_pred) * 0.5;
+      const Vec3Lanes w_new = q.rotate(w + angular_acceleration(w_mid, t, mass.inertia, inverse_inertia) * h);
+      if (!fixed[i]) {
+        velocity[i] += h_inv_m * force[i];
+        angular_velocity[i] = w_new.lane(0);
+      }
+      if (second && !fixed[i + 1]) {
+        velocity[i + 1] += h_inv_m * force[i + 1];
+        angular_velocity[i + 1] = w_new.lane(1);
+      }
+    });
+    return;
+  }
+  // symmetric-split: the world angular momentum takes the torque impulse; each floe on its
+  // own, so any thread count gives the same bits
   PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) continue;
     velocity[i] += h_inv_m * force[i];
-
     const Quat& q = orientation[i];
-    if (scheme == RotationScheme::walton_braun) {
-      // predictor-corrector on Euler's equations over the half step (body frame)
-      const Vec3 w = q.conjugate() * angular_velocity[i];
-      const Vec3 t = q.conjugate() * torque[i];
-      const Vec3 w_pred = w + h * angular_acceleration(w, t, mass.inertia, inverse_inertia);
-      const Vec3 w_new = w + h * angular_acceleration(0.5 * (w + w_pred), t, mass.inertia, inverse_inertia);
-      angular_velocity[i] = q * w_new;
-    } else {
-      // world angular momentum takes the torque impulse
-      const Vec3 w_body = q.conjugate() * angular_velocity[i];
-      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * torque[i];
-      angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
-    }
+    const Vec3 w_body = q.conjugate() * angular_velocity[i];
+    const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * torque[i];
+    angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
   });
 }
 
@@ -104,18 +174,15 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // of the world-frame rotation, on the left (q c(R^T w dt) = c(w dt) q). The Cayley
     // quaternion (1 - a², 2a)/(1 + a²) is a unit one, so its scale can go with the product's
     // normalisation: one square root and one division per floe instead of three divisions
-    // (the divisions were most of a sphere's step). Two floes at a time, one in each lane of
-    // packed operations, component by component: the product's sixteen multiplications take
-    // eight packed ones, with no shuffling within a quaternion, and the square root and the
-    // division are one packed each. Each lane is the same IEEE operations, so the bits are
-    // those of one floe at a time, and of any thread count
-    const std::size_t pairs = (n + 1) / 2;
+    // (the divisions were most of a sphere's step). Two floes at a time (Vec3Lanes), the
+    // square root and the division one packed operation each
+    // (written out component by component: through QuatLanes this loop took a quarter
+    // longer)
     const double h = 0.25 * dt;
-    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, pairs, {
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
       const std::size_t i = 2 * j;
       const bool second = i + 1 < n;
       const std::size_t k = second ? i + 1 : i;  // a lone last floe fills both lanes
-      using Lanes = Eigen::Array2d;
       const double* w0 = angular_velocity[i].data();
       const double* w1 = angular_velocity[k].data();
       const double* q0 = orientation[i].coeffs().data();  // x, y, z, w
@@ -142,25 +209,43 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     });
     return;
   }
+  if (scheme == RotationScheme::walton_braun) {
+    // the body-frame angular velocity is carried through the turn, q c(w_body dt) (Euler's
+    // equations act in the kicks); the Cayley quaternion's scale 1/(1 + a²) goes with the
+    // product's normalisation, which takes no square root or division near unit. Two floes
+    // at a time (Vec3Lanes)
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
+      const std::size_t i = 2 * j;
+      const bool second = i + 1 < n;
+      const std::size_t k = second ? i + 1 : i;
+      const QuatLanes q = QuatLanes::load(orientation, i, k);
+      const Vec3Lanes w_body = q.rotate_back(Vec3Lanes::load(angular_velocity, i, k));
+      const QuatLanes p = q.times(cayley_unscaled(w_body * dt));
+      const Lanes scale = unit_quaternion_scales(p.squared_norm());
+      const QuatLanes turned{p.x * scale, p.y * scale, p.z * scale, p.w * scale};
+      const Vec3Lanes w = turned.rotate(w_body);
+      if (!fixed[i]) {
+        position[i] += dt * velocity[i];
+        turned.store(orientation[i], 0);
+        angular_velocity[i] = w.lane(0);
+      }
+      if (second && !fixed[i + 1]) {
+        position[i + 1] += dt * velocity[i + 1];
+        turned.store(orientation[i + 1], 1);
+        angular_velocity[i + 1] = w.lane(1);
+      }
+    });
+    return;
+  }
+  // symmetric-split: the exact free motion, each floe on its own
   PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) continue;
     position[i] += dt * velocity[i];
-
     Quat& q = orientation[i];
-    if (scheme == RotationScheme::walton_braun) {
-      // the body-frame angular velocity is carried through the turn; Euler's equations
-      // act in the kicks. The Cayley quaternion's scale 1/(1 + a²) goes with the product's
-      // normalisation, which takes no square root or division near unit
-      const Vec3 w_body = q.conjugate() * angular_velocity[i];
-      const Quat p = q * cayley_unscaled(dt * w_body);
-      q.coeffs() = p.coeffs() * unit_quaternion_scale(p.coeffs().squaredNorm());
-      angular_velocity[i] = q * w_body;
-    } else {
-      const Vec3 w_body = q.conjugate() * angular_velocity[i];
-      const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body);
-      q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
-      angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
-    }
+    const Vec3 w_body = q.conjugate() * angular_velocity[i];
+    const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body);
+    q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
+    angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
   });
 }
 
