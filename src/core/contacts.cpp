@@ -29,7 +29,7 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
       viscosity_one_free_(law.viscosity(mass.translational_mass)),
       viscosity_two_free_(law.viscosity(0.5 * mass.translational_mass)) {}
 
-void ContactStage::find_contacts(const FloeArrays& floes) {
+std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
   if (neighbours_.rebuilds() != separation_list_) {
     separation_.assign(neighbours_.listed_count(), Vec3::Zero());
@@ -51,18 +51,24 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
   block_floes_[0] = 0;
   for (std::size_t t = 1; t < nb; ++t)
     block_floes_[t] = std::clamp(static_cast<std::uint32_t>(block_share_[t] * static_cast<double>(n)), block_floes_[t - 1], n);
-  auto find = [&](std::size_t t) {
-    neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value);
-    find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value);
-  };
+  return nb;
+}
+
+void ContactStage::find_in_block(const FloeArrays& floes, std::size_t t) {
+  neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value);
+  find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value);
+}
+
+void ContactStage::find_contacts(const FloeArrays& floes) {
+  const std::size_t nb = prepare_blocks(floes);
   if (nb == 1) {
-    find(0);
+    find_in_block(floes, 0);
     return;
   }
 #pragma omp parallel num_threads(static_cast<int>(nb))
   for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
     const auto t0 = std::chrono::steady_clock::now();
-    find(t);
+    find_in_block(floes, t);
     block_seconds_[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 }
@@ -375,23 +381,81 @@ void ContactStage::evaluate_forces(const FloeArrays& floes, const VelocityPredic
 }
 
 template <class Velocities>
+void ContactStage::evaluate_block(std::vector<Active>& block, const FloeArrays& floes, const Velocities& velocities,
+                                  double dt) {
+  std::size_t hint = 0;
+  for (Active& c : block) evaluate_contact(c, floes, velocities, dt, hint);
+}
+
+template <class Velocities>
 void ContactStage::evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt) {
   // each contact's forces on their own, each block on the thread that found it
   const std::size_t nb = blocks_.size();
-  auto evaluate_block = [&](std::vector<Active>& block) {
-    std::size_t hint = 0;
-    for (Active& c : block) evaluate_contact(c, floes, velocities, dt, hint);
-  };
   if (nb == 1) {
-    evaluate_block(blocks_[0].value);
+    evaluate_block(blocks_[0].value, floes, velocities, dt);
   } else {
 #pragma omp parallel num_threads(static_cast<int>(nb))
     for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
       const auto t0 = std::chrono::steady_clock::now();
-      evaluate_block(blocks_[t].value);
+      evaluate_block(blocks_[t].value, floes, velocities, dt);
       block_seconds_[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
+}
+
+ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate(const FloeArrays& floes,
+                                                                  const std::vector<Vec3>& velocity,
+                                                                  const std::vector<Vec3>& angular_velocity, double dt) {
+  const Vec3* v = velocity.data();
+  const Vec3* w = angular_velocity.data();
+  return find_and_evaluate_blocks(floes, [v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+}
+
+ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate(const FloeArrays& floes,
+                                                                  const VelocityPredictor& predicted, double dt) {
+  return find_and_evaluate_blocks(floes, predicted, dt);
+}
+
+template <class Velocities>
+ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const FloeArrays& floes,
+                                                                         const Velocities& velocities, double dt) {
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  const auto t0 = Clock::now();
+  const std::size_t nb = prepare_blocks(floes);
+  FindEvaluateSeconds out;
+  if (nb == 1) {
+    find_in_block(floes, 0);
+    const auto t1 = Clock::now();
+    evaluate_block(blocks_[0].value, floes, velocities, dt);
+    out.find = seconds(t0, t1);
+    out.evaluate = seconds(t1, Clock::now());
+    return out;
+  }
+  // each thread's find and evaluate times, to split the pass's wall time between the two
+  find_evaluate_seconds_.assign(2 * nb, 0.0);
+  const auto t1 = Clock::now();
+#pragma omp parallel num_threads(static_cast<int>(nb))
+  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
+    const auto a = Clock::now();
+    find_in_block(floes, t);
+    const auto b = Clock::now();
+    evaluate_block(blocks_[t].value, floes, velocities, dt);
+    const auto c = Clock::now();
+    find_evaluate_seconds_[2 * t] = seconds(a, b);
+    find_evaluate_seconds_[2 * t + 1] = seconds(b, c);
+    block_seconds_[t] = seconds(a, c);
+  }
+  double find = 0.0, evaluate = 0.0;
+  for (std::size_t t = 0; t < nb; ++t) {
+    find += find_evaluate_seconds_[2 * t];
+    evaluate += find_evaluate_seconds_[2 * t + 1];
+  }
+  const double pass = seconds(t1, Clock::now());
+  const double share = find + evaluate > 0.0 ? find / (find + evaluate) : 0.5;
+  out.find = seconds(t0, t1) + share * pass;
+  out.evaluate = (1.0 - share) * pass;
+  return out;
 }
 
 void ContactStage::sum_forces(FloeArrays& floes) {

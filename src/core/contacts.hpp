@@ -81,6 +81,17 @@ class ContactStage {
                        const std::vector<Vec3>& angular_velocity, double dt);
   void evaluate_forces(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
   void sum_forces(FloeArrays& floes);
+  // find_contacts then evaluate_forces, the two in one pass of the threads: each finds its
+  // block's contacts and evaluates them while they are in its cache, with one wait for the
+  // slower thread instead of two. The velocities must be ready before (predicted from the
+  // forces still in `floes`, or the arrays filled first). Returns the seconds that went to
+  // finding and to evaluating, in the shares the threads spent on each
+  struct FindEvaluateSeconds {
+    double find = 0.0, evaluate = 0.0;
+  };
+  FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const std::vector<Vec3>& velocity,
+                                        const std::vector<Vec3>& angular_velocity, double dt);
+  FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
 
   // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
   // act through: the one that closed this step (now) and the one that opens the next (later).
@@ -133,6 +144,15 @@ class ContactStage {
   void evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt, std::size_t& hint);
   template <class Velocities>
   void evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt);
+  template <class Velocities>
+  FindEvaluateSeconds find_and_evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt);
+  // the neighbour list brought up to date and this step's cuts between the blocks: the
+  // number of blocks
+  std::size_t prepare_blocks(const FloeArrays& floes);
+  // block t's candidate pairs filtered and its contacts found
+  void find_in_block(const FloeArrays& floes, std::size_t t);
+  template <class Velocities>
+  void evaluate_block(std::vector<Active>& block, const FloeArrays& floes, const Velocities& velocities, double dt);
   // the contacts of floes [first, last), whose candidate pairs (in order) are given, into out,
   // in slot order
   void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
@@ -167,6 +187,7 @@ class ContactStage {
   std::vector<Padded<std::vector<CandidatePair>>> block_candidates_;
   std::vector<double> block_share_;    // the cuts, as shares of the floes (nb + 1)
   std::vector<double> block_seconds_;  // what each block took to find and evaluate, s
+  std::vector<double> find_evaluate_seconds_;  // in find_and_evaluate: each block's two parts, s
   std::vector<double> block_next_share_;
   std::vector<ContactRecord> history_, next_history_;
   // for each pair of the neighbour list, its closest direction when last computed (zero: not

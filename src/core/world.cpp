@@ -171,12 +171,12 @@ void World::step() {
 }
 
 void World::compute_forces() {
-  find_contacts();
   // the contacts are evaluated before the forces are cleared: unless an effect (drag) needs
   // every floe's predicted velocity, each contact predicts those of its two floes from their
-  // last forces (the same numbers as the whole-array pass; a loose layer has few contacts)
+  // last forces (the same numbers as the whole-array pass; a loose layer has few contacts).
+  // The whole-array pass comes first: the contacts are evaluated as they are found
   if (predict_all_) predict_velocities();
-  evaluate_contacts();
+  find_and_evaluate_contacts();
   clear_forces();
   sum_contacts();
   apply_effects();
@@ -213,13 +213,6 @@ void World::apply_boundaries() {
   times_.boundaries += seconds_since(t0);
 }
 
-void World::find_contacts() {
-  if (!contacts_) return;
-  const auto t0 = Clock::now();
-  contacts_->find_contacts(floes_);
-  times_.find_contacts += seconds_since(t0);
-}
-
 void World::predict_velocities() {
   // Velocity Verlet knows v(n+1/2) when forces at n+1 are due; the dashpot and drag need
   // v(n+1). Half a kick with the last forces predicts it to second order.
@@ -239,14 +232,13 @@ void World::clear_forces() {
   for (auto& t : floes_.torque) t.setZero();
 }
 
-void World::evaluate_contacts() {
+void World::find_and_evaluate_contacts() {
   if (!contacts_) return;
-  const auto t0 = Clock::now();
-  if (predict_all_)
-    contacts_->evaluate_forces(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen);
-  else
-    contacts_->evaluate_forces(floes_, velocity_predictor(), dt_.chosen);
-  times_.contact_forces += seconds_since(t0);
+  const ContactStage::FindEvaluateSeconds t =
+      predict_all_ ? contacts_->find_and_evaluate(floes_, predicted_velocity_, predicted_angular_velocity_, dt_.chosen)
+                   : contacts_->find_and_evaluate(floes_, velocity_predictor(), dt_.chosen);
+  times_.find_contacts += t.find;
+  times_.contact_forces += t.evaluate;
 }
 
 void World::sum_contacts() {

@@ -95,17 +95,18 @@ class World {
  private:
   void integrate_positions();
   void apply_boundaries();
-  void find_contacts();
   void predict_velocities();
   // half a kick with the last forces: the one prediction both the pass and the contacts use
   VelocityPredictor velocity_predictor() const { return {floes_, mass_, 0.5 * dt_.chosen}; }
   void clear_forces();
-  void evaluate_contacts();  // each contact's forces, from the floes' velocities
-  void sum_contacts();       // into the floes, in contact order
+  // the contacts found and each one's forces evaluated from the floes' velocities, in one
+  // pass of the threads
+  void find_and_evaluate_contacts();
+  void sum_contacts();  // into the floes, in contact order
   void apply_effects();
   void integrate_velocities();
   void update_ledger();
-  void compute_forces();  // find contacts, clear, contact forces, effects
+  void compute_forces();  // contacts found and evaluated, forces cleared, contact forces summed, effects
 
   double kinetic_energy() const;
   double potential_energy() const;

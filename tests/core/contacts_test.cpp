@@ -310,6 +310,72 @@ TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
   }
 }
 
+TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
+  // The stepping code finds each block's contacts and evaluates them in one pass of the
+  // threads; the stage's two calls, one after the other, must give the same forces, torques,
+  // energies and history, on one thread and on several. Tilted, spinning disks in two layers
+  // that press on each other, a barrier through the first column, two steps (the second reads
+  // the first's history)
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  law.stiffness_t = 100e3;
+  law.friction = 0.35;
+  law.damping_ratio = 0.4;
+  const MassModel mass{shape.mass, shape.mass, shape.inertia};
+  FloeArrays f;
+  std::vector<Vec3> v, w;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 8; ++j) {
+        const double k = 20 * j + i + 300 * layer;
+        const Vec3 axis = Vec3(0.05 * std::sin(2.1 * k), 0.05 * std::cos(0.7 * k), 1.0).normalized();
+        f.push_back(static_cast<std::uint32_t>(f.size()), Vec3(0.5 + 0.985 * (i + 0.5 * layer), 0.985 * (j + 0.5 * layer), 0.16 * layer),
+                    Quat::FromTwoVectors(Vec3::UnitZ(), axis), Vec3::Zero(), Vec3::Zero(), false);
+        v.emplace_back(0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.02 * std::sin(0.4 * k));
+        w.emplace_back(0.3 * std::cos(k), 0.2 * std::sin(k), 0.5);
+      }
+  const double face_cos = std::cos(8.0 * std::acos(-1.0) / 180.0);
+  for (int threads : {1, 2, 3}) {
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#else
+    if (threads > 1) continue;
+#endif
+    ContactStage two(law, shape, mass, 7.88, 0.9, face_cos), one(law, shape, mass, 7.88, 0.9, face_cos);
+    FloeArrays a = f, b = f;
+    for (int step = 0; step < 2; ++step) {
+      for (FloeArrays* x : {&a, &b})
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          x->force[i].setZero();
+          x->torque[i].setZero();
+        }
+      two.find_contacts(a);
+      two.evaluate_forces(a, v, w, 1e-3);
+      two.sum_forces(a);
+      one.find_and_evaluate(b, v, w, 1e-3);
+      one.sum_forces(b);
+      ASSERT_GT(two.stats().contacts, 200u);
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        ASSERT_EQ(a.force[i], b.force[i]) << "floe " << i << ", step " << step << ", " << threads << " threads";
+        ASSERT_EQ(a.torque[i], b.torque[i]) << "floe " << i << ", step " << step << ", " << threads << " threads";
+      }
+      EXPECT_EQ(two.stats().contacts, one.stats().contacts);
+      EXPECT_EQ(two.stats().elastic_energy, one.stats().elastic_energy);
+      EXPECT_EQ(two.stats().friction_loss, one.stats().friction_loss);
+      EXPECT_EQ(two.stats().barrier_force, one.stats().barrier_force);
+      ASSERT_EQ(two.history().size(), one.history().size());
+      for (std::size_t k = 0; k < two.history().size(); ++k)
+        EXPECT_EQ(two.history()[k].tangential, one.history()[k].tangential) << "record " << k;
+    }
+    EXPECT_GT(two.stats().barrier_force, 0.0);
+#ifdef _OPENMP
+    omp_set_num_threads(before);
+#endif
+  }
+}
+
 TEST(ContactBlocks, SameBitsForAnyThreadCount) {
 #ifndef _OPENMP
   GTEST_SKIP() << "built without OpenMP: one thread only";
