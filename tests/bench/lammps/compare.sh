@@ -14,8 +14,11 @@
 #       the CPUs, not the codes.
 #
 # Two rates per code, both counting only the stepping loop:
-#   wall: pancake's run.json wall_seconds (the run loop, with its first snapshot), LAMMPS's
-#         "Loop time"; on a shared machine this includes time spent waiting for a core.
+#   wall: LAMMPS's "Loop time" (its setup, with the first neighbour build and the output of
+#         step 0, is outside it); for pancake, run.json's wall_seconds less that of the same
+#         run with 1 step, over the steps after the first (run.json's time includes the
+#         output of t = 0, a snapshot and a series row, some 4 ms here, which LAMMPS's loop
+#         time leaves out). On a shared machine this includes time spent waiting for a core.
 #   cpu:  CPU seconds (user + sys, getrusage through cputime.py) of the process minus those of the same run
 #         with 1 step (reading the scene, building, writing): the stepping loop's CPU time,
 #         much less sensitive to other load on the machine.
@@ -124,22 +127,25 @@ run_lammps() {  # $1: steps
   echo "$wall $cpu $ke"
 }
 
-# the fixed cost of a run (read, build, write), to take from the CPU time
-read -r _ p_setup _ < <(run_pancake 1)
+# the fixed cost of a run (read, build, write), to take from the CPU time; pancake's first
+# output and first step, to take from its wall time
+read -r p_setup_wall p_setup _ < <(run_pancake 1)
 read -r _ l_setup _ < <(run_lammps 1)
 
 echo "run,code,particles,steps,loop_wall_s,cpu_s,setup_cpu_s,wall_particle_steps_per_s,cpu_particle_steps_per_s,kinetic_end_J" > "$csv"
 for ((i = 1; i <= runs; i++)); do
   for code in pancake lammps; do
-    if [[ $code == pancake ]]; then read -r wall cpu ke < <(run_pancake "$steps"); setup=$p_setup
-    else read -r wall cpu ke < <(run_lammps "$steps"); setup=$l_setup; fi
-    python3 - "$i" "$code" "$n" "$steps" "$wall" "$cpu" "$setup" "$ke" >> "$csv" <<'EOF'
+    if [[ $code == pancake ]]; then read -r wall cpu ke < <(run_pancake "$steps"); setup=$p_setup; setup_wall=$p_setup_wall
+    else read -r wall cpu ke < <(run_lammps "$steps"); setup=$l_setup; setup_wall=0; fi
+    python3 - "$i" "$code" "$n" "$steps" "$wall" "$cpu" "$setup" "$ke" "$setup_wall" >> "$csv" <<'EOF'
 import sys
-i, code, n, steps, wall, cpu, setup, ke = sys.argv[1:]
-n, steps, wall, cpu, setup = int(n), int(steps), float(wall), float(cpu), float(setup)
+i, code, n, steps, wall, cpu, setup, ke, setup_wall = sys.argv[1:]
+n, steps, wall, cpu, setup, setup_wall = int(n), int(steps), float(wall), float(cpu), float(setup), float(setup_wall)
 work = n * steps
 loop_cpu = max(cpu - setup, 1e-9)
-print(f"{i},{code},{n},{steps},{wall:.6g},{cpu:.6g},{setup:.6g},{work / wall:.6g},{work / loop_cpu:.6g},{ke}")
+# pancake: the steps after the first, timed from the end of the 1-step run's share
+loop_wall, wall_work = (max(wall - setup_wall, 1e-9), n * (steps - 1)) if setup_wall > 0 else (wall, work)
+print(f"{i},{code},{n},{steps},{loop_wall:.6g},{cpu:.6g},{setup:.6g},{wall_work / loop_wall:.6g},{work / loop_cpu:.6g},{ke}")
 EOF
     tail -1 "$csv"
   done
