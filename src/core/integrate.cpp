@@ -104,6 +104,44 @@ Quat free_symmetric_rotation(const Quat& q, const Vec3& angular_momentum, const 
   return (precession * q * spin).normalized();
 }
 
+void predict_velocities(const VelocityPredictor& predict, std::size_t n, std::vector<Vec3>& v, std::vector<Vec3>& w) {
+  v.resize(n);
+  w.resize(n);
+  Vec3* v_out = v.data();
+  Vec3* w_out = w.data();
+  if (predict.isotropic) {
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { predict(i, v_out[i], w_out[i]); });
+    return;
+  }
+  // the predictor's rotational half kick, operation for operation, in lanes
+  const Vec3 inertia = predict.inertia;
+  const double h = predict.h;
+  const Vec3* angular_velocity = predict.angular_velocity;
+  const Vec3* torque = predict.torque;
+  const Quat* orientation = predict.orientation;
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
+    const std::size_t i = 2 * j;
+    const bool second = i + 1 < n;
+    const std::size_t k = second ? i + 1 : i;
+    const QuatLanes q = QuatLanes::load(orientation, i, k);
+    const Vec3Lanes omega = Vec3Lanes::load(angular_velocity, i, k);
+    const Vec3Lanes wb = q.rotate_back(omega);
+    const Vec3Lanes t = q.rotate_back(Vec3Lanes::load(torque, i, k));
+    const Vec3Lanes r = t - wb.cross(wb.times(inertia));
+    const Vec3Lanes alpha{r.x / inertia.x(), r.y / inertia.y(), r.z / inertia.z()};
+    const Vec3Lanes predicted = omega + q.rotate(alpha) * h;
+    for (std::size_t m = i; m < i + (second ? 2 : 1); ++m) {
+      if (predict.fixed[m]) {
+        v_out[m].setZero();
+        w_out[m].setZero();
+      } else {
+        v_out[m] = predict.velocity[m] + predict.h_inv_m * predict.force[m];
+        w_out[m] = predicted.lane(static_cast<int>(m - i));
+      }
+    }
+  });
+}
+
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h) {
   const double inv_m = 1.0 / mass.translational_mass;
   const Vec3 inverse_inertia = mass.inertia.cwiseInverse();

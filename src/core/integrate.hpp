@@ -74,6 +74,11 @@ struct VelocityPredictor {
   bool isotropic;
 };
 
+// `predict` for each of the n floes it was made for, into v and w (resized); an axisymmetric
+// floe's rotation two floes at a time, in the lanes of packed operations: the same bits as
+// the predictor's call for each floe
+void predict_velocities(const VelocityPredictor& predict, std::size_t n, std::vector<Vec3>& v, std::vector<Vec3>& w);
+
 // v += h F / m and the rotational kick of the scheme; fixed floes stay still
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h);
 

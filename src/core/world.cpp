@@ -217,13 +217,7 @@ void World::predict_velocities() {
   // Velocity Verlet knows v(n+1/2) when forces at n+1 are due; the dashpot and drag need
   // v(n+1). Half a kick with the last forces predicts it to second order.
   const auto t0 = Clock::now();
-  const std::size_t n = floes_.size();
-  predicted_velocity_.resize(n);
-  predicted_angular_velocity_.resize(n);
-  const VelocityPredictor predict = velocity_predictor();
-  Vec3* v_out = predicted_velocity_.data();
-  Vec3* w_out = predicted_angular_velocity_.data();
-  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, { predict(i, v_out[i], w_out[i]); });
+  pancake::predict_velocities(velocity_predictor(), floes_.size(), predicted_velocity_, predicted_angular_velocity_);
   times_.integrate += seconds_since(t0);
 }
 
