@@ -1,5 +1,7 @@
 // Micro-benchmarks of the simulation core: broad phase, narrow phase per configuration,
-// buoyancy evaluators, drag and a whole World::step on the shortened paper scene.
+// buoyancy evaluators, drag, the integration passes and a whole World::step on the shortened
+// paper scene; with a run's checkpoint (PANCAKE_BENCH_RUN, PANCAKE_BENCH_SCENE), a step of its
+// pile, and its narrow phase and neighbour-list rebuild alone.
 // Run by hand, one thread for per-core figures:
 //   OMP_NUM_THREADS=1 ./pancake_bench --benchmark_filter='^BM_[^F]' --benchmark_min_time=0.5
 // (BM_Fig2Frame is render_bench.cpp's)
@@ -8,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -366,19 +369,22 @@ void step_world(benchmark::State& state, World& world, const std::string& label)
     floe_steps += static_cast<std::int64_t>(world.floes().size());
   }
   state.SetItemsProcessed(floe_steps);
-  // each stage's wall time, ms a step (the rest of a step is the health of the state's checks
-  // and the clock readings around the stages)
+  // each stage's wall time, ms a step, in the label (counters would have to be in every
+  // benchmark's row for the CSV output). The rest of a step is the state's health check and
+  // the clock readings around the stages
   const StageTimes& after = world.stage_times();
   const double per_step = 1e3 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
-  state.counters["find_ms"] = (after.find_contacts - before.find_contacts) * per_step;
-  state.counters["forces_ms"] = (after.contact_forces - before.contact_forces) * per_step;
   double effects = 0.0;
   for (std::size_t e = 0; e < after.effects.size(); ++e)
     effects += after.effects[e].second - (e < before.effects.size() ? before.effects[e].second : 0.0);
-  state.counters["effects_ms"] = effects * per_step;
-  state.counters["integrate_ms"] = (after.integrate - before.integrate) * per_step;
-  state.counters["other_ms"] = (after.boundaries - before.boundaries + after.ledger - before.ledger) * per_step;
-  state.SetLabel(label + "floes=" + std::to_string(world.floes().size()) + " threads=" + std::to_string(max_threads()));
+  char stages[200];
+  std::snprintf(stages, sizeof stages, " ms a step: find %.3f forces %.3f effects %.3f integrate %.3f other %.3f",
+                (after.find_contacts - before.find_contacts) * per_step,
+                (after.contact_forces - before.contact_forces) * per_step, effects * per_step,
+                (after.integrate - before.integrate) * per_step,
+                (after.boundaries - before.boundaries + after.ledger - before.ledger) * per_step);
+  state.SetLabel(label + "floes=" + std::to_string(world.floes().size()) + " threads=" + std::to_string(max_threads()) +
+                 stages);
 #ifdef _OPENMP
   omp_set_num_threads(threads_before);
 #endif
