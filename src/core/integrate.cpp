@@ -76,6 +76,17 @@ Lanes unit_quaternion_scales(const Lanes& n2) {
   return {unit_quaternion_scale(n2[0]), unit_quaternion_scale(n2[1])};
 }
 
+// BODY (a braced block) for floes i and k = i + 1 of n, i = 0, 2, 4, ..., on the threads as
+// PANCAKE_FOR_EACH_INDEX: `second` says whether there is a floe k (when not, k = i: a lone last
+// floe fills both lanes, and its second lane is not stored)
+#define PANCAKE_FOR_EACH_PAIR(n, i, k, second, ...)                              \
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), pancake_pair_, ((n) + 1) / 2, {      \
+    const std::size_t i = 2 * pancake_pair_;                                    \
+    const bool second = i + 1 < (n);                                            \
+    const std::size_t k = second ? i + 1 : i;                                   \
+    __VA_ARGS__                                                                 \
+  })
+
 // Euler's equations, body frame: I dw/dt = T - w x (I w)
 Vec3Lanes angular_acceleration(const Vec3Lanes& w, const Vec3Lanes& torque, const Vec3& inertia,
                                const Vec3& inverse_inertia) {
@@ -119,10 +130,7 @@ void predict_velocities(const VelocityPredictor& predict, std::size_t n, std::ve
   const Vec3* angular_velocity = predict.angular_velocity;
   const Vec3* torque = predict.torque;
   const Quat* orientation = predict.orientation;
-  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
-    const std::size_t i = 2 * j;
-    const bool second = i + 1 < n;
-    const std::size_t k = second ? i + 1 : i;
+  PANCAKE_FOR_EACH_PAIR(n, i, k, second, {
     const QuatLanes q = QuatLanes::load(orientation, i, k);
     const Vec3Lanes omega = Vec3Lanes::load(angular_velocity, i, k);
     const Vec3Lanes wb = q.rotate_back(omega);
@@ -167,10 +175,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   if (scheme == RotationScheme::walton_braun) {
     // predictor-corrector on Euler's equations over the half step (body frame), two floes
     // at a time (Vec3Lanes)
-    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
-      const std::size_t i = 2 * j;
-      const bool second = i + 1 < n;
-      const std::size_t k = second ? i + 1 : i;
+    PANCAKE_FOR_EACH_PAIR(n, i, k, second, {
       const QuatLanes q = QuatLanes::load(orientation, i, k);
       const Vec3Lanes w = q.rotate_back(Vec3Lanes::load(angular_velocity, i, k));
       const Vec3Lanes t = q.rotate_back(Vec3Lanes::load(torque, i, k));
@@ -217,10 +222,7 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // (written out component by component: through QuatLanes this loop took a quarter
     // longer)
     const double h = 0.25 * dt;
-    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
-      const std::size_t i = 2 * j;
-      const bool second = i + 1 < n;
-      const std::size_t k = second ? i + 1 : i;  // a lone last floe fills both lanes
+    PANCAKE_FOR_EACH_PAIR(n, i, k, second, {
       const double* w0 = angular_velocity[i].data();
       const double* w1 = angular_velocity[k].data();
       const double* q0 = orientation[i].coeffs().data();  // x, y, z, w
@@ -252,10 +254,7 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // equations act in the kicks); the Cayley quaternion's scale 1/(1 + a²) goes with the
     // product's normalisation, which takes no square root or division near unit. Two floes
     // at a time (Vec3Lanes)
-    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, (n + 1) / 2, {
-      const std::size_t i = 2 * j;
-      const bool second = i + 1 < n;
-      const std::size_t k = second ? i + 1 : i;
+    PANCAKE_FOR_EACH_PAIR(n, i, k, second, {
       const QuatLanes q = QuatLanes::load(orientation, i, k);
       const Vec3Lanes w_body = q.rotate_back(Vec3Lanes::load(angular_velocity, i, k));
       const QuatLanes p = q.times(cayley_unscaled(w_body * dt));

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -410,21 +411,28 @@ void BM_WorldStep_ShortH35(benchmark::State& state) {
 BENCHMARK(BM_WorldStep_ShortH35)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStep_ShortH35)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// A whole step of a run's state as its checkpoint holds it (a pile, which no fresh scene
-// has): PANCAKE_BENCH_RUN names the run folder, PANCAKE_BENCH_SCENE its scene; skipped when
-// they are not set. The state evolves over the iterations as a run's would.
-void BM_WorldStep_Checkpoint(benchmark::State& state) {
+// The state PANCAKE_BENCH_RUN's checkpoint holds, stepped by PANCAKE_BENCH_SCENE's scene;
+// null, and the benchmark skipped, when they are not set
+std::unique_ptr<World> checkpoint_world(benchmark::State& state) {
   const char* run = std::getenv("PANCAKE_BENCH_RUN");
   const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
   if (!run || !scene_file) {
     state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
-    return;
+    return nullptr;
   }
-  const Scene scene = load_scene(scene_file);
-  const CheckpointState c = read_checkpoint(run);
-  World world(scene);
-  world.restore(c.world);
-  step_world(state, world, "t=" + std::to_string(c.world.time) + " ");
+  auto world = std::make_unique<World>(load_scene(scene_file));
+  world->restore(read_checkpoint(run).world);
+  return world;
+}
+
+// A whole step of a run's state as its checkpoint holds it (a pile, which no fresh scene
+// has): PANCAKE_BENCH_RUN names the run folder, PANCAKE_BENCH_SCENE its scene; skipped when
+// they are not set. The state evolves over the iterations as a run's would.
+void BM_WorldStep_Checkpoint(benchmark::State& state) {
+  const std::unique_ptr<World> loaded = checkpoint_world(state);
+  if (!loaded) return;
+  World& world = *loaded;
+  step_world(state, world, "t=" + std::to_string(world.time()) + " ");
 }
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(1)->Iterations(1500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -433,16 +441,10 @@ BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Uni
 // PANCAKE_BENCH_SCENE as above): the pairs within reach, each with its own separation hint as
 // the contact stage keeps them (filled by a first pass, outside the timing); items = pairs
 void BM_Narrow_Checkpoint(benchmark::State& state) {
-  const char* run = std::getenv("PANCAKE_BENCH_RUN");
-  const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
-  if (!run || !scene_file) {
-    state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
-    return;
-  }
-  const Scene scene = load_scene(scene_file);
-  const CheckpointState c = read_checkpoint(run);
-  World world(scene);
-  world.restore(c.world);
+  const std::unique_ptr<World> loaded = checkpoint_world(state);
+  if (!loaded) return;
+  World& world = *loaded;
+  const Scene& scene = world.scene();
   const FloeArrays& f = world.floes();
   const FloeShape& s = world.shape();
   NeighbourList list(2.0 * s.outer_radius(), scene.domain.width, 0.0);
@@ -473,16 +475,10 @@ BENCHMARK(BM_Narrow_Checkpoint)->Unit(benchmark::kMicrosecond);
 // PANCAKE_BENCH_SCENE as above): the grid's pairs within reach and skin, as the contact stage
 // lists them; items = floes
 void BM_BroadPhase_Checkpoint(benchmark::State& state) {
-  const char* run = std::getenv("PANCAKE_BENCH_RUN");
-  const char* scene_file = std::getenv("PANCAKE_BENCH_SCENE");
-  if (!run || !scene_file) {
-    state.SkipWithError("set PANCAKE_BENCH_RUN (a run folder with a checkpoint) and PANCAKE_BENCH_SCENE (its scene)");
-    return;
-  }
-  const Scene scene = load_scene(scene_file);
-  const CheckpointState c = read_checkpoint(run);
-  World world(scene);
-  world.restore(c.world);
+  const std::unique_ptr<World> loaded = checkpoint_world(state);
+  if (!loaded) return;
+  World& world = *loaded;
+  const Scene& scene = world.scene();
   const FloeArrays& f = world.floes();
   const double reach = 2.0 * world.shape().outer_radius();
   BroadPhase grid(1.1 * reach, scene.domain.width);  // the contact stage's skin: 0.1 of the reach
