@@ -376,10 +376,6 @@ void ContactStage::evaluate_forces(const FloeArrays& floes, const std::vector<Ve
   evaluate_blocks(floes, [v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
 }
 
-void ContactStage::evaluate_forces(const FloeArrays& floes, const VelocityPredictor& predicted, double dt) {
-  evaluate_blocks(floes, predicted, dt);
-}
-
 template <class Velocities>
 void ContactStage::evaluate_block(std::vector<Active>& block, const FloeArrays& floes, const Velocities& velocities,
                                   double dt) {

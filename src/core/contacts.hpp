@@ -73,18 +73,16 @@ class ContactStage {
   // angular_velocity are the floes' velocities at the time of the force evaluation
   void apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                     const std::vector<Vec3>& angular_velocity, double dt);
-  // apply_forces in its two halves: each contact's forces from the floes' velocities (the
-  // arrays, or predicted for the contact's two floes only, from the forces still in `floes`),
-  // then their sum into floes.force/torque (cleared in between, if the caller wishes) and the
+  // apply_forces in its two halves: each contact's forces from the floes' velocities, then
+  // their sum into floes.force/torque (cleared in between, if the caller wishes) and the
   // history
   void evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
                        const std::vector<Vec3>& angular_velocity, double dt);
-  void evaluate_forces(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
   void sum_forces(FloeArrays& floes);
   // find_contacts then evaluate_forces, the two in one pass of the threads: each finds its
   // block's contacts and evaluates them while they are in its cache, with one wait for the
-  // slower thread instead of two. The velocities must be ready before (predicted from the
-  // forces still in `floes`, or the arrays filled first). Returns the seconds that went to
+  // slower thread instead of two. The velocities must be ready before: the arrays filled
+  // first, or predicted for each contact's two floes from the forces still in `floes`. Returns the seconds that went to
   // finding and to evaluating, in the shares the threads spent on each
   struct FindEvaluateSeconds {
     double find = 0.0, evaluate = 0.0;
