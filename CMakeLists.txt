@@ -12,8 +12,11 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Same bits for any thread count and any machine of this kind: no -ffast-math, no FMA
-# contraction that the compiler may apply in one place and not another.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# contraction that the compiler may apply in one place and not another. -fno-math-errno
+# changes no result: std::sqrt of a negative number is still NaN, it only no longer sets
+# errno, which nothing reads, so the square root is one instruction with no library call
+# beside it (whose possibility made the compiler keep a loop's packed values on the stack).
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
 # ---- dependencies: every one a Debian package; say which is missing ----
 find_package(PkgConfig QUIET)
