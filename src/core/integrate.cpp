@@ -29,48 +29,48 @@ using Lanes = Eigen::Array2d;
 struct Vec3Lanes {
   Lanes x, y, z;
   // floes i and k of an array (k = i fills both lanes)
-  static Vec3Lanes load(const Vec3* a, std::size_t i, std::size_t k) {
+  [[gnu::always_inline]] static Vec3Lanes load(const Vec3* a, std::size_t i, std::size_t k) {
     return {Lanes(a[i].x(), a[k].x()), Lanes(a[i].y(), a[k].y()), Lanes(a[i].z(), a[k].z())};
   }
-  Vec3 lane(int l) const { return {x[l], y[l], z[l]}; }
-  Vec3Lanes operator+(const Vec3Lanes& o) const { return {x + o.x, y + o.y, z + o.z}; }
-  Vec3Lanes operator-(const Vec3Lanes& o) const { return {x - o.x, y - o.y, z - o.z}; }
-  Vec3Lanes operator*(double s) const { return {s * x, s * y, s * z}; }
-  Vec3Lanes times(const Vec3& c) const { return {c.x() * x, c.y() * y, c.z() * z}; }  // componentwise
-  Vec3Lanes cross(const Vec3Lanes& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+  [[gnu::always_inline]] Vec3 lane(int l) const { return {x[l], y[l], z[l]}; }
+  [[gnu::always_inline]] Vec3Lanes operator+(const Vec3Lanes& o) const { return {x + o.x, y + o.y, z + o.z}; }
+  [[gnu::always_inline]] Vec3Lanes operator-(const Vec3Lanes& o) const { return {x - o.x, y - o.y, z - o.z}; }
+  [[gnu::always_inline]] Vec3Lanes operator*(double s) const { return {s * x, s * y, s * z}; }
+  [[gnu::always_inline]] Vec3Lanes times(const Vec3& c) const { return {c.x() * x, c.y() * y, c.z() * z}; }  // componentwise
+  [[gnu::always_inline]] Vec3Lanes cross(const Vec3Lanes& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
 };
 
 struct QuatLanes {
   Lanes x, y, z, w;
-  static QuatLanes load(const Quat* q, std::size_t i, std::size_t k) {
+  [[gnu::always_inline]] static QuatLanes load(const Quat* q, std::size_t i, std::size_t k) {
     return {Lanes(q[i].x(), q[k].x()), Lanes(q[i].y(), q[k].y()), Lanes(q[i].z(), q[k].z()),
             Lanes(q[i].w(), q[k].w())};
   }
-  void store(Quat& q, int l) const { q.coeffs() << x[l], y[l], z[l], w[l]; }
+  [[gnu::always_inline]] void store(Quat& q, int l) const { q.coeffs() << x[l], y[l], z[l], w[l]; }
   // q v q*, as Eigen turns a vector: v + 2w (u x v) + u x (2 u x v), u the vector part
-  Vec3Lanes rotate(const Vec3Lanes& v) const {
+  [[gnu::always_inline]] Vec3Lanes rotate(const Vec3Lanes& v) const {
     const Vec3Lanes u{x, y, z};
     const Vec3Lanes uv2 = u.cross(v) * 2.0;
     return v + Vec3Lanes{w * uv2.x, w * uv2.y, w * uv2.z} + u.cross(uv2);
   }
   // q* v q
-  Vec3Lanes rotate_back(const Vec3Lanes& v) const { return QuatLanes{-x, -y, -z, w}.rotate(v); }
+  [[gnu::always_inline]] Vec3Lanes rotate_back(const Vec3Lanes& v) const { return QuatLanes{-x, -y, -z, w}.rotate(v); }
   // this (a, a vector part) on the right, Hamilton's product
-  QuatLanes times(const QuatLanes& c) const {
+  [[gnu::always_inline]] QuatLanes times(const QuatLanes& c) const {
     return {w * c.x + x * c.w + y * c.z - z * c.y, w * c.y - x * c.z + y * c.w + z * c.x,
             w * c.z + x * c.y - y * c.x + z * c.w, w * c.w - x * c.x - y * c.y - z * c.z};
   }
-  Lanes squared_norm() const { return x * x + y * y + z * z + w * w; }
+  [[gnu::always_inline]] Lanes squared_norm() const { return x * x + y * y + z * z + w * w; }
 };
 
 // the Cayley quaternion times 1 + a², a = rotation/4, as cayley_unscaled
-QuatLanes cayley_unscaled(const Vec3Lanes& rotation) {
+[[gnu::always_inline]] inline QuatLanes cayley_unscaled(const Vec3Lanes& rotation) {
   const Vec3Lanes a = rotation * 0.25;
   return {2.0 * a.x, 2.0 * a.y, 2.0 * a.z, 1.0 - (a.x * a.x + a.y * a.y + a.z * a.z)};
 }
 
 // unit_quaternion_scale of both lanes
-Lanes unit_quaternion_scales(const Lanes& n2) {
+[[gnu::always_inline]] inline Lanes unit_quaternion_scales(const Lanes& n2) {
   const Lanes e = n2 - 1.0;
   if ((e.abs() < 0x1p-14).all()) return 1.0 + e * (-0.5 + e * (0.375 - 0.3125 * e));
   return {unit_quaternion_scale(n2[0]), unit_quaternion_scale(n2[1])};
@@ -88,7 +88,7 @@ Lanes unit_quaternion_scales(const Lanes& n2) {
   })
 
 // Euler's equations, body frame: I dw/dt = T - w x (I w)
-Vec3Lanes angular_acceleration(const Vec3Lanes& w, const Vec3Lanes& torque, const Vec3& inertia,
+[[gnu::always_inline]] inline Vec3Lanes angular_acceleration(const Vec3Lanes& w, const Vec3Lanes& torque, const Vec3& inertia,
                                const Vec3& inverse_inertia) {
   return (torque - w.cross(w.times(inertia))).times(inverse_inertia);
 }
