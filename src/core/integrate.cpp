@@ -219,8 +219,8 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
     // normalisation: one square root and one division per floe instead of three divisions
     // (the divisions were most of a sphere's step). Two floes at a time (Vec3Lanes), the
     // square root and the division one packed operation each
-    // (written out component by component: through QuatLanes this loop took a quarter
-    // longer)
+    // (written out component by component: through QuatLanes, inlined, this pass takes 3%
+    // longer in BM_Integrate)
     const double h = 0.25 * dt;
     PANCAKE_FOR_EACH_PAIR(n, i, k, second, {
       const double* w0 = angular_velocity[i].data();
