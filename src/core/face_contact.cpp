@@ -97,15 +97,36 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
   // one side: the points of a disk (centre, in-plane axes) against the face of `other`
   auto side = [&](const Vec3& centre, const Vec3& e1, const Vec3& e2, const Vec3& other, const Vec3& other_axis,
                   double side_sign, int bit0, bool of_b, double share) {
+    // each point's place, height over the other's face and squared distance from its axis,
+    // two points at a time in the lanes of packed operations: each lane the operations of
+    // Eigen's three-vector expressions x = centre + qx e1 + qy e2, d = x - other,
+    // h = d . axis, lateral = d - h axis, rho2 = |lateral|², in their order (the same bits)
+    using Pair = Eigen::Array2d;
+    constexpr int n = FaceQuadrature::count;
+    static_assert(n % 2 == 0);
+    std::array<double, n> px, py, pz, ph, prho2;
+    for (int i = 0; i < n; i += 2) {
+      const Pair qx(q.x[i], q.x[i + 1]), qy(q.y[i], q.y[i + 1]);
+      const Pair x0 = (centre.x() + qx * e1.x()) + qy * e2.x();
+      const Pair x1 = (centre.y() + qx * e1.y()) + qy * e2.y();
+      const Pair x2 = (centre.z() + qx * e1.z()) + qy * e2.z();
+      const Pair d0 = x0 - other.x(), d1 = x1 - other.y(), d2 = x2 - other.z();
+      const Pair h = (d0 * other_axis.x() + d1 * other_axis.y()) + d2 * other_axis.z();
+      const Pair l0 = d0 - h * other_axis.x(), l1 = d1 - h * other_axis.y(), l2 = d2 - h * other_axis.z();
+      const Pair rho2 = (l0 * l0 + l1 * l1) + l2 * l2;
+      Eigen::Map<Pair>(px.data() + i) = x0;
+      Eigen::Map<Pair>(py.data() + i) = x1;
+      Eigen::Map<Pair>(pz.data() + i) = x2;
+      Eigen::Map<Pair>(ph.data() + i) = h;
+      Eigen::Map<Pair>(prho2.data() + i) = rho2;
+    }
     int count = 0;
     double total = 0.0, pressed = 0.0;
-    for (int i = 0; i < FaceQuadrature::count; ++i) {
-      const Vec3 x = centre + q.x[i] * e1 + q.y[i] * e2;
-      const Vec3 d = x - other;
-      const double h = d.dot(other_axis);
-      const Vec3 lateral = d - h * other_axis;
-      const double rho2 = lateral.squaredNorm();
+    for (int i = 0; i < n; ++i) {
+      const double rho2 = prho2[i];
       if (rho2 > outer2) continue;
+      const Vec3 x(px[i], py[i], pz[i]);
+      const double h = ph[i];
       double chi = 1.0, dchi = 0.0;
       Vec3 outward = Vec3::Zero();
       if (rho2 > inner2) {
@@ -115,6 +136,7 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
         if (t < 1.0) {
           chi = t * t * (3.0 - 2.0 * t);
           dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
+          const Vec3 lateral = (x - other) - h * other_axis;
           outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
         }
       }
