@@ -8,35 +8,6 @@
 
 namespace pancake {
 
-namespace {
-
-// the sum of count numbers from p, in four running packed sums that do not wait on one
-// another (any order tells the same: only whether it is finite is asked). The arrays of
-// vectors and quaternions are their numbers one after another
-double sum_of(const double* p, std::size_t count) {
-  using Pair = Eigen::Array2d;
-  Pair s0 = Pair::Zero(), s1 = Pair::Zero(), s2 = Pair::Zero(), s3 = Pair::Zero();
-  std::size_t i = 0;
-  for (; i + 8 <= count; i += 8) {
-    s0 += Eigen::Map<const Pair>(p + i);
-    s1 += Eigen::Map<const Pair>(p + i + 2);
-    s2 += Eigen::Map<const Pair>(p + i + 4);
-    s3 += Eigen::Map<const Pair>(p + i + 6);
-  }
-  double s = ((s0 + s1) + (s2 + s3)).sum();
-  for (; i < count; ++i) s += p[i];
-  return s;
-}
-
-// the numbers of an array of vectors or quaternions, one after another
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double));
-template <class T>
-const double* numbers(const std::vector<T>& a) {
-  return reinterpret_cast<const double*>(a.data());
-}
-
-}  // namespace
-
 std::string NumericalProblem::describe() const {
   char when[96];
   std::snprintf(when, sizeof when, " at step %llu, t = %.6f s", static_cast<unsigned long long>(step), time);
@@ -70,9 +41,21 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
   // could overflow it, are no state either): one pass of sums over the floes, and the floe
   // that has a non-finite number is looked for only when the sum is not finite
   const FloeArrays& f = world.floes();
-  const std::size_t n = f.size();
-  const double sum = (sum_of(numbers(f.position), 3 * n) + sum_of(numbers(f.velocity), 3 * n)) +
-                     (sum_of(numbers(f.angular_velocity), 3 * n) + sum_of(numbers(f.orientation), 4 * n));
+  // (running sums of whole vectors, each component its own: packed additions that do not
+  // wait on one another; any order tells the same, finite or not)
+  const Vec3* x = f.position.data();
+  const Vec3* v = f.velocity.data();
+  const Vec3* w = f.angular_velocity.data();
+  const Quat* q = f.orientation.data();
+  Vec3 sum_x = Vec3::Zero(), sum_v = Vec3::Zero(), sum_w = Vec3::Zero();
+  Eigen::Vector4d sum_q = Eigen::Vector4d::Zero();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    sum_x += x[i];
+    sum_v += v[i];
+    sum_w += w[i];
+    sum_q += q[i].coeffs();
+  }
+  const double sum = (sum_x.sum() + sum_v.sum()) + (sum_w.sum() + sum_q.sum());
   for (std::size_t i = 0; !std::isfinite(sum) && i < f.size(); ++i) {
     if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
         f.orientation[i].coeffs().allFinite())
