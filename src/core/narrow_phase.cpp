@@ -362,15 +362,17 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   const Vec3 centre_line = dn > 0.0 ? Vec3(delta / dn) : Vec3::Zero();
   const double gap = dn > 0.0 ? dn - a.r1 * centre_line.cross(a.axis).norm() - b.r1 * centre_line.cross(b.axis).norm()
                               : -reach;
+  // (g filled in place: every return below is of g, so that it is built where the caller
+  // wants it, not copied there)
   auto apart = [&](double lower_bound) {
     g.distance = lower_bound;
     g.single = {a.centre + (0.5 * dn) * centre_line, centre_line, reach - lower_bound};
     g.normal = centre_line;
-    return g;
   };
   if (gap >= reach + 0.5 * std::max(r2a, r2b)) {
     g.share = g.share_theta = g.share_lambda = 1.0;
-    return apart(gap);
+    apart(gap);
+    return g;
   }
   const double cos_ab = a.axis.dot(b.axis);
   const double sign_ab = std::copysign(1.0, cos_ab);
@@ -430,7 +432,10 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     const double along_a = std::abs(ha) - b.r1 * sin_theta;
     const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
     const double bound = std::max(gap, std::max(along_a, along_b));
-    if (bound >= reach) return apart(bound);
+    if (bound >= reach) {
+      apart(bound);
+      return g;
+    }
     // along the given direction, usually last step's closest one: the near misses of a pile
     // (rims passing within a few centimetres, their extents along the centre line and the
     // axes overlapping) barely move in a step, and this bounds most of them apart. The margin
@@ -439,7 +444,10 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     if (separation && separation->squaredNorm() > 0.0) {
       const Vec3& n = *separation;
       const double along_n = n.dot(delta) - a.r1 * n.cross(a.axis).norm() - b.r1 * n.cross(b.axis).norm();
-      if (along_n >= reach + 1e-12 * (a.r1 + b.r1 + reach)) return apart(along_n);
+      if (along_n >= reach + 1e-12 * (a.r1 + b.r1 + reach)) {
+        apart(along_n);
+        return g;
+      }
     }
   }
   if (g.share > 0.0) {
