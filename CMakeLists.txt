@@ -15,7 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # contraction that the compiler may apply in one place and not another. -fno-math-errno
 # changes no result: std::sqrt of a negative number is still NaN, it only no longer sets
 # errno, which nothing reads, so the square root is one instruction with no library call
-# beside it (whose possibility made the compiler keep a loop's packed values on the stack).
+# beside it (measured alone it changed no timing; tests/bench/HISTORY.md).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
 # ---- dependencies: every one a Debian package; say which is missing ----
