@@ -162,5 +162,37 @@ TEST(SphereRotation, AFreeSphereTurnsAboutItsSpinByTheCayleyAngleEachStep) {
   EXPECT_NEAR(f.orientation[0].norm(), 1.0, 1e-15);
 }
 
+TEST(SphereKick, FreeSpheresTakeTheImpulseAndFixedOnesStayAtRest) {
+  // the isotropic kick runs over the arrays' numbers, not floe by floe: a free sphere's
+  // velocities change by exactly h F / m and h T / I, and a fixed one's stay zero whatever
+  // force it feels, wherever it sits among the free ones (in and past the flags' blocks of 8)
+  const FloeShape s = make_floe_shape(0.0, 0.167, 900.0);
+  const MassModel m{s.mass, s.mass, s.inertia};
+  ASSERT_TRUE(m.isotropic());
+  FloeArrays f;
+  const int n = 19;
+  for (int i = 0; i < n; ++i) {
+    const bool fixed = i == 3 || i == 8 || i == 18;
+    f.push_back(static_cast<std::uint32_t>(i), Vec3(i, 0.0, 0.0), Quat::Identity(), Vec3(0.1 * i, -0.2, 0.3),
+                Vec3(0.0, 0.5 * i, -1.0), fixed);
+    f.force[static_cast<std::size_t>(i)] = Vec3(1.0 + i, -2.0, 3.0 * i);
+    f.torque[static_cast<std::size_t>(i)] = Vec3(0.25, -0.5 * i, 0.125);
+  }
+  const FloeArrays before = f;
+  const double h = 1e-3;
+  kick(f, m, RotationScheme::walton_braun, h);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f.fixed[i]) {
+      EXPECT_EQ(f.velocity[i], Vec3::Zero()) << i;
+      EXPECT_EQ(f.angular_velocity[i], Vec3::Zero()) << i;
+      continue;
+    }
+    const Vec3 v = before.velocity[i] + (h * (1.0 / m.translational_mass)) * before.force[i];
+    const Vec3 w = before.angular_velocity[i] + (h / m.inertia.z()) * before.torque[i];
+    EXPECT_EQ(f.velocity[i], v) << i;
+    EXPECT_EQ(f.angular_velocity[i], w) << i;
+  }
+}
+
 }  // namespace
 }  // namespace pancake
