@@ -98,16 +98,22 @@ struct QuatLanes {
 // a fixed floe's velocity and angular velocity, which are zero, put back after a pass that
 // changed every floe's; the flags eight at a time (nearly every floe is free)
 void restore_fixed(const std::uint8_t* fixed, std::size_t n, Vec3* velocity, Vec3* angular_velocity) {
-  for (std::size_t i = 0; i < n; i += 8) {
-    std::uint64_t flags = 0;
-    std::memcpy(&flags, fixed + i, std::min<std::size_t>(8, n - i));
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t flags;
+    std::memcpy(&flags, fixed + i, sizeof flags);
     if (flags == 0) continue;
-    for (std::size_t m = i; m < std::min(n, i + 8); ++m)
+    for (std::size_t m = i; m < i + 8; ++m)
       if (fixed[m]) {
         velocity[m].setZero();
         angular_velocity[m].setZero();
       }
   }
+  for (; i < n; ++i)
+    if (fixed[i]) {
+      velocity[i].setZero();
+      angular_velocity[i].setZero();
+    }
 }
 
 }  // namespace

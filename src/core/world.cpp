@@ -1,6 +1,7 @@
 #include "core/world.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 
@@ -222,8 +223,9 @@ void World::predict_velocities() {
 }
 
 void World::clear_forces() {
-  for (auto& f : floes_.force) f.setZero();
-  for (auto& t : floes_.torque) t.setZero();
+  // all bits zero is 0.0: whole arrays at once, not a three-vector at a time
+  std::memset(static_cast<void*>(floes_.force.data()), 0, floes_.force.size() * sizeof(Vec3));
+  std::memset(static_cast<void*>(floes_.torque.data()), 0, floes_.torque.size() * sizeof(Vec3));
 }
 
 void World::find_and_evaluate_contacts() {
