@@ -16,7 +16,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # changes no result: std::sqrt of a negative number is still NaN, it only no longer sets
 # errno, which nothing reads, so the square root is one instruction with no library call
 # beside it (measured alone it changed no timing; tests/bench/HISTORY.md).
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# -falign-functions=64 starts every function on a cache line, so that a change in one file
+# does not shift another file's loops across line boundaries: without it, builds of the same
+# hot code measured up to 3% apart (the neighbour list's filter took 25% more samples after
+# an unrelated change in contacts.cpp), which hid changes of that size in side-by-side runs.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -falign-functions=64)
 
 # ---- dependencies: every one a Debian package; say which is missing ----
 find_package(PkgConfig QUIET)
