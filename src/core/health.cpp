@@ -41,21 +41,24 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
   // could overflow it, are no state either): one pass of sums over the floes, and the floe
   // that has a non-finite number is looked for only when the sum is not finite
   const FloeArrays& f = world.floes();
-  // (running sums of whole vectors, each component its own: packed additions that do not
-  // wait on one another; any order tells the same, finite or not)
-  const Vec3* x = f.position.data();
-  const Vec3* v = f.velocity.data();
-  const Vec3* w = f.angular_velocity.data();
-  const Quat* q = f.orientation.data();
-  Vec3 sum_x = Vec3::Zero(), sum_v = Vec3::Zero(), sum_w = Vec3::Zero();
-  Eigen::Vector4d sum_q = Eigen::Vector4d::Zero();
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    sum_x += x[i];
-    sum_v += v[i];
-    sum_w += w[i];
-    sum_q += q[i].coeffs();
-  }
-  const double sum = (sum_x.sum() + sum_v.sum()) + (sum_w.sum() + sum_q.sum());
+  // (the arrays' numbers summed in packed pairs, with eight running sums that do not wait on
+  // one another: an addition takes a few cycles to finish, and with fewer the pass waits on
+  // them; any order tells the same, finite or not)
+  auto flat_sum = [](const double* a, std::size_t m) {
+    using Lanes = Eigen::Array2d;
+    Lanes s[8] = {Lanes::Zero(), Lanes::Zero(), Lanes::Zero(), Lanes::Zero(),
+                  Lanes::Zero(), Lanes::Zero(), Lanes::Zero(), Lanes::Zero()};
+    std::size_t j = 0;
+    for (; j + 16 <= m; j += 16)
+      for (int l = 0; l < 8; ++l) s[l] += Lanes::Map(a + j + 2 * l);
+    double tail = 0.0;
+    for (; j < m; ++j) tail += a[j];
+    return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))).sum() + tail;
+  };
+  const std::size_t n = f.size();
+  const double sum = (flat_sum(f.position.data()->data(), 3 * n) + flat_sum(f.velocity.data()->data(), 3 * n)) +
+                     (flat_sum(f.angular_velocity.data()->data(), 3 * n) +
+                      flat_sum(f.orientation.data()->coeffs().data(), 4 * n));
   for (std::size_t i = 0; !std::isfinite(sum) && i < f.size(); ++i) {
     if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
         f.orientation[i].coeffs().allFinite())
