@@ -70,14 +70,37 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
   const double width = width_;  // in a local: the stores into `out` might alias a member
   const CandidatePair* listed = listed_.data();
   const Vec3* x = positions.data();
-  for (std::size_t k = first; k < last; ++k) {
+  auto one = [&](std::size_t k) {
     const CandidatePair& c = listed[k];
     const Vec3 d = x[c.b] - x[c.a];
     const double shift = image_shift(d.y(), width);
     const double dy = d.y() + shift;
     if (d.x() * d.x() + dy * dy + d.z() * d.z() < reach2)
       out.push_back({c.a, c.b, shift, static_cast<std::uint32_t>(k)});
+  };
+  // two pairs at a time, their squared distances in the lanes of packed operations, while
+  // neither is across the seam (less than a quarter of the width apart in y, where
+  // image_shift is a zero that leaves dy as it is: the same sums, to the bit); a pair across
+  // it takes the one-at-a-time test
+  const double quarter = 0.25 * width;
+  std::size_t k = first;
+  for (; k + 2 <= last; k += 2) {
+    const CandidatePair& c0 = listed[k];
+    const CandidatePair& c1 = listed[k + 1];
+    const Vec3 d0 = x[c0.b] - x[c0.a];
+    const Vec3 d1 = x[c1.b] - x[c1.a];
+    const Eigen::Array2d dy(d0.y(), d1.y());
+    if (!(dy.abs() < quarter).all()) {
+      one(k);
+      one(k + 1);
+      continue;
+    }
+    const Eigen::Array2d dx(d0.x(), d1.x()), dz(d0.z(), d1.z());
+    const Eigen::Array2d r2 = dx * dx + dy * dy + dz * dz;
+    if (r2[0] < reach2) out.push_back({c0.a, c0.b, image_shift(d0.y(), width), static_cast<std::uint32_t>(k)});
+    if (r2[1] < reach2) out.push_back({c1.a, c1.b, image_shift(d1.y(), width), static_cast<std::uint32_t>(k + 1)});
   }
+  if (k < last) one(k);
 }
 
 void NeighbourList::update(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) {
