@@ -90,6 +90,8 @@ class ContactStage {
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const std::vector<Vec3>& velocity,
                                         const std::vector<Vec3>& angular_velocity, double dt);
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
+  // every floe has moved at most `bound` (m) since the last find (NeighbourList::moved)
+  void floes_moved(double bound) { neighbours_.moved(bound); }
 
   // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
   // act through: the one that closed this step (now) and the one that opens the next (later).

@@ -116,6 +116,44 @@ void restore_fixed(const std::uint8_t* fixed, std::size_t n, Vec3* velocity, Vec
     }
 }
 
+// x += dt v for the n floes, over the arrays' numbers in packed pairs (a fixed floe's velocity
+// is zero, so its position stays as it is); returns drift's bound on how far a floe moved
+double advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, double dt) {
+  double* x = position->data();
+  const double* v = velocity->data();
+  const std::size_t m = 3 * n;
+  // blocks of numbers, each with its own largest |dt v| in lanes, reduced over the blocks
+  constexpr std::size_t block = 512;
+  const std::size_t blocks = (m + block - 1) / block;
+  auto advance = [x, v, m, dt](std::size_t b) {
+    const std::size_t begin = b * block, end = std::min(m, begin + block);
+    Lanes largest = Lanes::Zero();
+    std::size_t j = begin;
+    for (; j + 2 <= end; j += 2) {
+      const Lanes d = dt * Lanes::Map(v + j);
+      Lanes::Map(x + j) += d;
+      largest = largest.max(d.abs());
+    }
+    double most = largest.maxCoeff();
+    if (j < end) {
+      const double d = dt * v[j];
+      x[j] += d;
+      most = std::max(most, std::abs(d));
+    }
+    return most;
+  };
+  double most = 0.0;
+  if (parallel_loop(n)) {
+#pragma omp parallel for schedule(static) reduction(max : most)
+    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b));
+  } else {
+    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b));
+  }
+  // |move| <= sqrt(3) max |component|; the rest of the factor covers the round-off of the
+  // products and sums (relative 1e-16), with room to spare
+  return 1.75 * most;
+}
+
 }  // namespace
 
 Quat cayley_step(const Vec3& body_rotation) {
@@ -236,7 +274,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   });
 }
 
-void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
+double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
   const std::uint8_t* fixed = floes.fixed.data();  // in locals, as in kick
   const Vec3* velocity = floes.velocity.data();
@@ -269,16 +307,10 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
       const Lanes pz = cw * qz + cx * qy - cy * qx + cz * qw;
       const Lanes scale = 1.0 / (pw * pw + px * px + py * py + pz * pz).sqrt();
       const Lanes ux = px * scale, uy = py * scale, uz = pz * scale, uw = pw * scale;
-      if (!fixed[i]) {
-        position[i] += dt * velocity[i];
-        orientation[i].coeffs() << ux[0], uy[0], uz[0], uw[0];
-      }
-      if (second && !fixed[i + 1]) {
-        position[i + 1] += dt * velocity[i + 1];
-        orientation[i + 1].coeffs() << ux[1], uy[1], uz[1], uw[1];
-      }
+      if (!fixed[i]) orientation[i].coeffs() << ux[0], uy[0], uz[0], uw[0];
+      if (second && !fixed[i + 1]) orientation[i + 1].coeffs() << ux[1], uy[1], uz[1], uw[1];
     });
-    return;
+    return advance_positions(position, velocity, n, dt);
   }
   if (scheme == RotationScheme::walton_braun) {
     // the body-frame angular velocity is carried through the turn, q c(w_body dt) (Euler's
@@ -293,28 +325,26 @@ void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doub
       const QuatLanes turned{p.x * scale, p.y * scale, p.z * scale, p.w * scale};
       const Vec3Lanes w = turned.rotate(w_body);
       if (!fixed[i]) {
-        position[i] += dt * velocity[i];
         turned.store(orientation[i], 0);
         angular_velocity[i] = w.lane(0);
       }
       if (second && !fixed[i + 1]) {
-        position[i + 1] += dt * velocity[i + 1];
         turned.store(orientation[i + 1], 1);
         angular_velocity[i + 1] = w.lane(1);
       }
     });
-    return;
+    return advance_positions(position, velocity, n, dt);
   }
   // symmetric-split: the exact free motion, each floe on its own
   PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
     if (fixed[i]) continue;
-    position[i] += dt * velocity[i];
     Quat& q = orientation[i];
     const Vec3 w_body = q.conjugate() * angular_velocity[i];
     const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body);
     q = free_symmetric_rotation(q, l_world, mass.inertia, dt);
     angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
   });
+  return advance_positions(position, velocity, n, dt);
 }
 
 }  // namespace pancake

@@ -82,8 +82,11 @@ void predict_velocities(const VelocityPredictor& predict, std::size_t n, std::ve
 // v += h F / m and the rotational kick of the scheme; fixed floes stay still
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h);
 
-// x += dt v and the orientation advanced over dt with the half-step angular velocity
-void drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
+// x += dt v and the orientation advanced over dt with the half-step angular velocity.
+// Returns a bound on how far any floe moved (m): 1.75 (more than sqrt 3) times the largest
+// |dt v| of any velocity component; +inf when a velocity is infinite (a NaN is not seen: a
+// pair with a NaN position is out of reach whatever the neighbour list does)
+double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
 
 // 1/sqrt(n2), the factor that makes a quaternion of squared norm n2 a unit one. A turn of
 // w dt from a unit quaternion gives n2 - 1 of about (w dt)²/8, a few 1e-7 in a pile, and there

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/parallel.hpp"
 #include "core/state.hpp"
@@ -103,8 +104,27 @@ void NeighbourList::filter(const std::vector<Vec3>& positions, std::size_t first
   if (k < last) one(k);
 }
 
+void NeighbourList::moved(double bound) {
+  reported_ += bound;
+  has_report_ = true;
+}
+
 void NeighbourList::update(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) {
-  if (must_rebuild(positions, ids)) rebuild(positions, ids);
+  moved_since_rebuild_ = has_report_ ? moved_since_rebuild_ + reported_ : std::numeric_limits<double>::infinity();
+  reported_ = 0.0;
+  has_report_ = false;
+  // (a NaN sum compares false: tested)
+  if (moved_since_rebuild_ < 0.45 * skin_ && skipped_ < 1024 && positions.size() == reference_.size() &&
+      ids == ids_) {
+    ++skipped_;
+    ++tests_skipped_;
+    return;
+  }
+  skipped_ = 0;
+  if (must_rebuild(positions, ids)) {
+    rebuild(positions, ids);
+    moved_since_rebuild_ = 0.0;
+  }
 }
 
 void NeighbourList::pairs_of_floes(const std::vector<Vec3>& positions, std::uint32_t first,

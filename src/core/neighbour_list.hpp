@@ -29,12 +29,22 @@ class NeighbourList {
   // if it is due, then (on any thread, concurrently) the pairs whose first floe is in slots
   // [first, last), in order; over consecutive slot ranges they join into find_pairs' list
   void update(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids);
+  // Every floe has moved at most `bound` (m, to its nearest periodic image) since the last
+  // update. While the bounds reported since the last rebuild add up to less than 0.45 of the
+  // skin, no floe can be near half of it, and update skips its floe-by-floe test (the result
+  // is the same: it would have found every floe within 0.49 of the skin). An update with no
+  // report before it takes the positions as unknown and tests every floe until the next
+  // rebuild; so does one after 1024 skipped tests in a row, which bounds the round-off of the
+  // positions' sums that the reports leave out (1024 steps of 2^-53 |x| each, nothing against
+  // 0.04 of any skin). A caller that moves floes without saying so must report +inf.
+  void moved(double bound);
   void pairs_of_floes(const std::vector<Vec3>& positions, std::uint32_t first, std::uint32_t last,
                       std::vector<CandidatePair>& out) const;
 
   double reach() const { return reach_; }
   double skin() const { return skin_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
+  std::uint64_t tests_skipped() const { return tests_skipped_; }  // updates that moved() let skip their test
   // pairs listed at the last rebuild; a returned pair's `listed` is its place among them, the
   // same from one rebuild to the next
   std::size_t listed_count() const { return listed_.size(); }
@@ -52,6 +62,11 @@ class NeighbourList {
   std::vector<Vec3> reference_;         // positions at the last rebuild
   std::vector<std::uint32_t> ids_;      // floes at the last rebuild
   std::uint64_t rebuilds_ = 0;
+  double moved_since_rebuild_ = 0.0;    // m, the reports' sum (+inf: unknown)
+  double reported_ = 0.0;               // m, reported since the last update
+  bool has_report_ = false;
+  int skipped_ = 0;                     // tests skipped in a row
+  std::uint64_t tests_skipped_ = 0;
 };
 
 }  // namespace pancake

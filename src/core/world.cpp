@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -186,7 +187,8 @@ void World::compute_forces() {
 void World::integrate_positions() {
   const auto t0 = Clock::now();
   kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
-  drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
+  const double moved = drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
+  if (contacts_) contacts_->floes_moved(moved);
   times_.integrate += seconds_since(t0);
 }
 
@@ -345,7 +347,10 @@ void World::restore(const Snapshot& s) {
   previous_potential_ = ledger_.potential;
   // forces and torques of the saved step travel with the floes: nothing is recomputed, so a
   // resumed run continues bit for bit
-  if (contacts_) contacts_->set_history(s.contact_history);
+  if (contacts_) {
+    contacts_->set_history(s.contact_history);
+    contacts_->floes_moved(std::numeric_limits<double>::infinity());  // anywhere
+  }
   if (inflow_) {
     inflow_->set_rng_state(s.inflow_rng);
     next_inflow_ = s.next_inflow;

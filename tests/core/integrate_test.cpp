@@ -194,5 +194,33 @@ TEST(SphereKick, FreeSpheresTakeTheImpulseAndFixedOnesStayAtRest) {
   }
 }
 
+TEST(Drift, BoundsHowFarAnyFloeMoved) {
+  // every scheme moves x by dt v; drift's bound (for the neighbour list) is at least the
+  // largest move and at most 1.75 times the largest |dt v| of any component
+  for (const bool sphere : {true, false}) {
+    for (const RotationScheme scheme : {RotationScheme::walton_braun, RotationScheme::symmetric_split}) {
+      const FloeShape s = make_floe_shape(sphere ? 0.0 : 1.0, 0.167, 900.0);
+      const MassModel m{s.mass, s.mass, s.inertia};
+      FloeArrays f;
+      for (int i = 0; i < 301; ++i) {
+        const double a = 0.37 * i;
+        f.push_back(static_cast<std::uint32_t>(i), Vec3(i, 2.0, 0.0), Quat::Identity(),
+                    Vec3(std::sin(a), std::cos(3 * a), 0.5 * std::sin(2 * a)), Vec3(0.0, 0.1, 1.0), i == 150);
+      }
+      f.velocity[120] = Vec3(0.3, -2.5, 0.2);  // the fastest component
+      const FloeArrays before = f;
+      const double dt = 1e-3;
+      const double bound = drift(f, m, scheme, dt);
+      double farthest = 0.0;
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        EXPECT_EQ(f.position[i], before.position[i] + dt * before.velocity[i]) << i;
+        farthest = std::max(farthest, (f.position[i] - before.position[i]).norm());
+      }
+      EXPECT_GE(bound, farthest);
+      EXPECT_LE(bound, 1.75 * dt * 2.5 * (1.0 + 1e-12));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pancake

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -119,6 +120,52 @@ TEST(NeighbourList, FloesCrossingTheSeamDoNotRebuildIt) {
   EXPECT_GT(crossings, 10);
   // the first build, then one per 0.049 m of drift (0.4 / 0.049 = 8.2)
   EXPECT_LE(list.rebuilds(), static_cast<std::uint64_t>(1 + steps * drift / (0.49 * skin) + 1));
+}
+
+TEST(NeighbourList, ReportedMovesSkipTheTestAndKeepTheGridsPairs) {
+  // floes in free flight, each at its own constant velocity (up to 2 mm a step per axis),
+  // with each step's bound on the moves reported, as the world does from its drift: most steps
+  // skip the floe-by-floe test, and every step still returns the grid's pairs. Five times, on
+  // the step after a rebuild (when the reports alone would let it skip the test), one floe
+  // jumps 0.3 m (more than the skin) without a report: that update tests every floe, and sees
+  // it
+  std::mt19937_64 rng(23);
+  RandomLayer layer(rng);
+  std::vector<Vec3>& p = layer.p;
+  const std::vector<std::uint32_t>& ids = layer.ids;
+  const double most = 0.002;  // m, per axis and step
+  std::uniform_real_distribution<double> u(-most, most);
+  std::vector<Vec3> velocity(p.size());
+  for (Vec3& v : velocity) v = Vec3(u(rng), u(rng), u(rng));
+  NeighbourList list(reach, width, skin);
+  BroadPhase grid(reach, width);
+  std::vector<CandidatePair> got, want;
+  const int steps = 400;
+  std::uint64_t last_rebuilds = 0;
+  int jumps = 0, last_jump = -1000;
+  for (int s = 0; s < steps; ++s) {
+    const bool jump = list.rebuilds() != last_rebuilds && s - last_jump > 50 && jumps < 5;
+    last_rebuilds = list.rebuilds();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p[i] += velocity[i];
+      p[i].y() = wrap_periodic(p[i].y(), width);
+    }
+    if (jump) {
+      p[static_cast<std::size_t>(7 * ++jumps)].x() += 0.3;
+      last_jump = s;
+    } else {
+      list.moved(1.75 * most);  // |move| <= sqrt(3) most
+    }
+    list.find_pairs(p, ids, got);
+    grid.find_pairs(p, want);
+    expect_same_pairs(got, want, s);
+  }
+  EXPECT_EQ(jumps, 5);
+  // a skipped step needs the reports since the last rebuild under 0.45 skin = 0.045 m: the 12
+  // steps after each rebuild (12 x 0.0035 m), of the 14 to 16 a list lasts here (its fastest
+  // floe covers 0.49 skin in them)
+  EXPECT_GT(list.tests_skipped(), static_cast<std::uint64_t>(steps / 2));
+  EXPECT_LT(list.tests_skipped(), static_cast<std::uint64_t>(steps));
 }
 
 TEST(NeighbourList, SeesAPairThatClosesInOneLongJump) {
