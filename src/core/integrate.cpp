@@ -226,9 +226,9 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   Vec3* angular_velocity = floes.angular_velocity.data();
   if (mass.isotropic()) {
     // the velocities, forces and torques as flat arrays of 3n numbers: the same operations
-    // on each, in packed pairs (a floe's three-vector takes a packed and a scalar operation),
-    // in a fifth less of the sphere layer's step; a fixed floe's velocities, which are zero,
-    // are put back after
+    // on each, in packed pairs (floe by floe, a three-vector takes a packed and a scalar
+    // operation; BM_Integrate for spheres 27.0 -> 25.3 us); a fixed floe's velocities, which
+    // are zero, are put back after
     const double h_inv_i = h / mass.inertia.z();
     double* v = velocity->data();
     double* w = angular_velocity->data();

@@ -84,7 +84,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 
 // x += dt v and the orientation advanced over dt with the half-step angular velocity.
 // Returns a bound on how far any floe moved (m): 1.75 (more than sqrt 3) times the largest
-// |dt v| of any velocity component; +inf when a velocity is infinite (a NaN is not seen: a
+// |dt v| of any velocity component; +inf when a velocity is infinite (a NaN may go unseen: a
 // pair with a NaN position is out of reach whatever the neighbour list does)
 double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
 

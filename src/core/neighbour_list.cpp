@@ -113,7 +113,7 @@ void NeighbourList::update(const std::vector<Vec3>& positions, const std::vector
   moved_since_rebuild_ = has_report_ ? moved_since_rebuild_ + reported_ : std::numeric_limits<double>::infinity();
   reported_ = 0.0;
   has_report_ = false;
-  // (a NaN sum compares false: tested)
+  // (an infinite sum compares false: every floe is tested)
   if (moved_since_rebuild_ < 0.45 * skin_ && skipped_ < 1024 && positions.size() == reference_.size() &&
       ids == ids_) {
     ++skipped_;
