@@ -125,7 +125,12 @@ double advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, do
   // blocks of numbers, each with its own largest |dt v| in lanes, reduced over the blocks
   constexpr std::size_t block = 512;
   const std::size_t blocks = (m + block - 1) / block;
-  auto advance = [x, v, m, dt](std::size_t b) {
+  auto advance = [x_ = x, v_ = v, m, dt_ = dt](std::size_t b) {
+    // the captures in locals: the closure's own copies might alias the stores into x, and
+    // were loaded again for each pair
+    double* const x = x_;
+    const double* const v = v_;
+    const double dt = dt_;
     const std::size_t begin = b * block, end = std::min(m, begin + block);
     Lanes largest = Lanes::Zero();
     std::size_t j = begin;
