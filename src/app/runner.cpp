@@ -225,14 +225,20 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   std::string failure;
   // half a step of slack so that round-off never adds or drops the last step
   while (world.time() < scene.run.duration - 0.5 * dt) {
+    // a step after which the velocities are read (a series row, a snapshot, a checkpoint, the
+    // last step) is settled; the others may leave them half a kick ahead (World::step), as
+    // the tests below compare the same times the same way
+    const double t_next = world.time() + dt;
+    const bool settle = t_next >= next_row - 0.5 * dt || t_next >= next_snapshot - 0.5 * dt ||
+                        t_next >= next_checkpoint - 0.5 * dt || !(t_next < scene.run.duration - 0.5 * dt);
     if (info.threads_automatic) {
       ++info.steps_by_threads[tuner.threads()];
       const auto t0 = Clock::now();
-      world.step();
+      world.step(settle);
       if (tuner.add_step(std::chrono::duration<double>(Clock::now() - t0).count(), world.floes().size()))
         set_threads(tuner.threads());
     } else {
-      world.step();
+      world.step(settle);
       ++info.steps_by_threads[info.threads];
     }
     info.floe_steps += world.floes().size();
@@ -249,6 +255,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     if (const auto problem = check_health(world, row_due)) {
       failure = problem->describe();
       status = exit_numerical;
+      world.settle_velocities();  // the state is written below
       break;
     }
     if (world.time() >= next_snapshot - 0.5 * dt) {

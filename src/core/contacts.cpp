@@ -521,13 +521,30 @@ void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
 }
 
 ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
+  const Vec3* v = floes.velocity.data();
+  const Vec3* w = floes.angular_velocity.data();
+  return damping_loss_at([v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+}
+
+ContactStage::DampingLoss ContactStage::damping_loss(const VelocityPredictor& kicked, double dt) const {
+  return damping_loss_at(kicked, dt);
+}
+
+template <class Velocities>
+ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& velocities, double dt) const {
   // the dashpots' loss rate is minus the power of their forces and torques on the floes
   DampingLoss loss;
   const double h = 0.5 * dt;
   for_each_contact([&](const Active& c) {
     const ContactResult& r = c.result;
-    double rate = r.damping_on_b.dot(floes.velocity[c.a]) + r.damping_torque_a.dot(floes.angular_velocity[c.a]);
-    if (!c.barrier) rate -= r.damping_on_b.dot(floes.velocity[c.b]) + r.damping_torque_b.dot(floes.angular_velocity[c.b]);
+    Vec3 va, wa;
+    velocities(c.a, va, wa);
+    double rate = r.damping_on_b.dot(va) + r.damping_torque_a.dot(wa);
+    if (!c.barrier) {
+      Vec3 vb, wb;
+      velocities(c.b, vb, wb);
+      rate -= r.damping_on_b.dot(vb) + r.damping_torque_b.dot(wb);
+    }
     loss.now += h * 0.5 * (r.damping_step_loss + rate);
     loss.later += h * 0.5 * (3.0 * rate - r.damping_step_loss);
   });

@@ -105,6 +105,10 @@ class ContactStage {
     double later = 0.0;  // J, in the half kick that opens the next step
   };
   DampingLoss damping_loss(const FloeArrays& floes, double dt) const;
+  // the same before the step's second half kick, at the velocities `kicked` gives each
+  // floe: the kick's own numbers when it is made from the step's forces over half the step
+  // and the floes are isotropic (a sphere's kick is the predictor's: the same operations)
+  DampingLoss damping_loss(const VelocityPredictor& kicked, double dt) const;
 
   // covered[i] = 1 for each floe with another floe pressed under it (a contact whose normal
   // points mostly up from the other floe to it): the interior of a pile gets no drag
@@ -162,6 +166,9 @@ class ContactStage {
   // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
   // keeps one) onto next_history_
   void sum_contact(const Active& c, FloeArrays& floes);
+  // damping_loss with velocities(i, v, w) giving floe i's velocities
+  template <class Velocities>
+  DampingLoss damping_loss_at(const Velocities& velocities, double dt) const;
   template <class F>
   void for_each_contact(F&& f) const {
     for (const Padded<std::vector<Active>>& block : blocks_)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 
 #include "core/parallel.hpp"
 
@@ -277,6 +278,25 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
     const Vec3 l_world = q * mass.inertia.cwiseProduct(w_body) + h * torque[i];
     angular_velocity[i] = q * (q.conjugate() * l_world).cwiseQuotient(mass.inertia);
   });
+}
+
+void kick_twice(FloeArrays& floes, const MassModel& mass, double h) {
+  if (!mass.isotropic()) throw std::logic_error("kick_twice: the floes are not isotropic");
+  // kick's isotropic pass, each number kicked twice (the first result kept in a register)
+  const double h_inv_m = h * (1.0 / mass.translational_mass);
+  const double h_inv_i = h / mass.inertia.z();
+  const std::size_t n = floes.size();
+  double* v = floes.velocity.data()->data();
+  double* w = floes.angular_velocity.data()->data();
+  const double* f = floes.force.data()->data();
+  const double* t = floes.torque.data()->data();
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, 3 * n, {
+    const double vj = v[j] + h_inv_m * f[j];
+    const double wj = w[j] + h_inv_i * t[j];
+    v[j] = vj + h_inv_m * f[j];
+    w[j] = wj + h_inv_i * t[j];
+  });
+  restore_fixed(floes.fixed.data(), n, floes.velocity.data(), floes.angular_velocity.data());
 }
 
 double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {

@@ -82,6 +82,11 @@ void predict_velocities(const VelocityPredictor& predict, std::size_t n, std::ve
 // v += h F / m and the rotational kick of the scheme; fixed floes stay still
 void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double h);
 
+// kick(h) twice over the same forces, in one pass: a step's second half kick and the next
+// step's first, with the same numbers as the two. For isotropic floes only (mass.isotropic()),
+// whose kick is a pass over the arrays' numbers, bound by its stores: half of them are saved
+void kick_twice(FloeArrays& floes, const MassModel& mass, double h);
+
 // x += dt v and the orientation advanced over dt with the half-step angular velocity.
 // Returns a bound on how far any floe moved (m): 1.75 (more than sqrt 3) times the largest
 // |dt v| of any velocity component; +inf when a velocity is infinite (a NaN may go unseen: a

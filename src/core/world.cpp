@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "core/effects/buoyancy.hpp"
 #include "core/effects/drag.hpp"
@@ -148,6 +150,10 @@ World::World(const Scene& scene)
   }
   if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave_));
   for (const auto& e : effects_) predict_all_ = predict_all_ || e->needs_velocities();
+  // a sphere's kick is the velocity predictor's (its damping loss can come from the forces),
+  // and only effects booked by their power read the velocities after the kick
+  kicks_can_run_on_ = mass_.isotropic();
+  for (const auto& e : effects_) kicks_can_run_on_ = kicks_can_run_on_ && e->ledger_term() == LedgerTerm::potential;
   if (scene.inflow) {
     const double h_eq = scene.water ? equilibrium_height(shape_, scene.water->density) : 0.0;
     inflow_ = std::make_unique<Inflow>(*scene.inflow, scene.domain.width, shape_, wave_, h_eq, scene.run.seed);
@@ -162,14 +168,34 @@ World::World(const Scene& scene)
   previous_potential_ = ledger_.potential;
 }
 
-void World::step() {
+void World::step(bool settle) {
   integrate_positions();
   apply_boundaries();
   compute_forces();
-  integrate_velocities();
-  update_ledger();
+  if (!settle && kicks_can_run_on_) {
+    // the ledger first, from the velocities the kick is about to give, which nothing else
+    // reads before the next step's drift
+    update_ledger(true);
+    integrate_velocities_on();
+    velocities_ahead_ = true;
+  } else {
+    integrate_velocities();
+    update_ledger();
+    velocities_ahead_ = false;
+  }
   time_ += dt_.chosen;
   ++steps_;
+}
+
+void World::settle_velocities() {
+  if (!velocities_ahead_) return;
+  const double h = 0.5 * dt_.chosen;
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    if (floes_.fixed[i]) continue;
+    floes_.velocity[i] -= h * (1.0 / mass_.translational_mass) * floes_.force[i];
+    floes_.angular_velocity[i] -= (h / mass_.inertia.z()) * floes_.torque[i];
+  }
+  velocities_ahead_ = false;
 }
 
 void World::compute_forces() {
@@ -186,7 +212,8 @@ void World::compute_forces() {
 
 void World::integrate_positions() {
   const auto t0 = Clock::now();
-  kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
+  // (already made with the last step's second, when that step ran on)
+  if (!velocities_ahead_) kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
   const double moved = drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
   if (contacts_) contacts_->floes_moved(moved);
   times_.integrate += seconds_since(t0);
@@ -195,6 +222,12 @@ void World::integrate_positions() {
 void World::integrate_velocities() {
   const auto t0 = Clock::now();
   kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
+  times_.integrate += seconds_since(t0);
+}
+
+void World::integrate_velocities_on() {
+  const auto t0 = Clock::now();
+  kick_twice(floes_, mass_, 0.5 * dt_.chosen);
   times_.integrate += seconds_since(t0);
 }
 
@@ -295,13 +328,22 @@ double World::potential_energy() const {
   return e;
 }
 
+namespace {
+void require_settled(bool ahead, const char* what) {
+  if (ahead)
+    throw std::logic_error(std::string("World::") + what +
+                           ": the velocities are half a kick ahead (the last step was not settled)");
+}
+}  // namespace
+
 EnergyLedger World::ledger() const {
+  require_settled(velocities_ahead_, "ledger");
   EnergyLedger l = ledger_;
   l.kinetic = kinetic_energy();
   return l;
 }
 
-void World::update_ledger() {
+void World::update_ledger(bool kicked) {
   const auto t0 = Clock::now();
   const double dt = dt_.chosen;
   ledger_.potential = potential_energy();
@@ -311,7 +353,8 @@ void World::update_ledger() {
     const ContactStepStats& s = contacts_->stats();
     ledger_.elastic = s.elastic_energy;
     // each force evaluation stands for the span [t - dt/2, t + dt/2] (as in the kicks)
-    const ContactStage::DampingLoss damping = contacts_->damping_loss(floes_, dt);
+    const ContactStage::DampingLoss damping =
+        kicked ? contacts_->damping_loss(velocity_predictor(), dt) : contacts_->damping_loss(floes_, dt);
     ledger_.dissipated_normal += ledger_.damping_loss_ahead + damping.now;
     ledger_.damping_loss_ahead = damping.later;
     ledger_.dissipated_friction += s.friction_loss;
@@ -328,6 +371,7 @@ void World::update_ledger() {
 }
 
 World::Snapshot World::save() const {
+  require_settled(velocities_ahead_, "save");
   return {time_,
           steps_,
           next_id_,
@@ -343,6 +387,7 @@ void World::restore(const Snapshot& s) {
   steps_ = s.steps;
   next_id_ = s.next_id;
   floes_ = s.floes;
+  velocities_ahead_ = false;  // a saved state is settled
   ledger_ = s.ledger;
   previous_potential_ = ledger_.potential;
   // forces and torques of the saved step travel with the floes: nothing is recomputed, so a

@@ -55,7 +55,18 @@ class World {
  public:
   explicit World(const Scene& scene);
 
-  void step();
+  // One step. settle = false says that the caller steps again before it reads the floes'
+  // velocities (or the ledger's kinetic energy, or saves): the step may then leave them half a
+  // kick ahead, the next step's first half kick done in the same pass as its own second
+  // (kick_twice; same numbers; for isotropic floes with no effect whose work is booked by its
+  // power, which would read the velocities, as the ledger's damping loss does: it takes them
+  // from the forces instead). Every other part of the state is the step's either way.
+  void step(bool settle = true);
+  // the floes' velocities are half a kick ahead of the step (the last step was not settled)
+  bool velocities_ahead() const { return velocities_ahead_; }
+  // takes velocities that are ahead back by half a kick, to round-off (v - h F / m): for a
+  // run that stopped on a numerical failure, whose state is written for inspection
+  void settle_velocities();
   // every floe's velocity predicted in one pass each step even where no effect needs it (where
   // one does, drag, it always is): the contacts then read it instead of predicting their
   // floes' own. The same bits either way; for tests, which compare the two
@@ -105,7 +116,10 @@ class World {
   void sum_contacts();  // into the floes, in contact order
   void apply_effects();
   void integrate_velocities();
-  void update_ledger();
+  // the step's second half kick and the next step's first, in one pass (kick_twice)
+  void integrate_velocities_on();
+  // kicked: before the second half kick, whose velocities the damping loss then computes
+  void update_ledger(bool kicked = false);
   void compute_forces();  // contacts found and evaluated, forces cleared, contact forces summed, effects
 
   double kinetic_energy() const;
@@ -124,6 +138,8 @@ class World {
   EnergyLedger ledger_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
+  bool kicks_can_run_on_ = false;  // step(false) may kick twice in one pass (isotropic floes, no power terms)
+  bool velocities_ahead_ = false;  // velocities_ahead()
   double previous_potential_ = 0.0;
   // velocities at the force evaluation, predicted from the half step with the last forces
   std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;

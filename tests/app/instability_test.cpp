@@ -187,3 +187,19 @@ TEST(RunStops, WhenEnergyAppearsBeyondTheTolerance) {
                                   "--set contact.restitution=1.0 --set contact.friction=0.0");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
 }
+
+// A layer of spheres runs on between series rows (World::step(false)); a floe spun at 1e300
+// rad/s makes its orientation NaN in the first step, which is not one whose velocities are
+// read. The run still stops there and writes the failed state (its velocities taken back to
+// the step's), with its checkpoint
+TEST(RunStops, WhenASpheresStateIsNotFiniteBetweenRows) {
+  TempDir dir;
+  std::string scene = head_on_scene(1.0, false);
+  const std::string sphere = "diameter = 1.0";
+  scene.replace(scene.find(sphere), sphere.size(), "diameter = 0.167");
+  scene += "\n[[floes.place]]\nposition = [5.0, 2.0, 0.0]\nangular_velocity = [0.0, 0.0, 1e300]\n";
+  const CommandResult r = run_in(dir, scene);
+  expect_failure_kept(dir, r);
+  EXPECT_TRUE(contains(r.output, "not finite")) << r.output;
+  EXPECT_TRUE(contains(r.output, "at step 1,")) << r.output;
+}

@@ -17,6 +17,7 @@
 #include "app/thread_tuner.hpp"
 #include "core/floe_shape.hpp"
 #include "core/world.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/scene_file.hpp"
 #include "scene/sha256.hpp"
 #include "test_support.hpp"
@@ -725,3 +726,68 @@ TEST(RunDeterminism, SeedIsTheOnlySourceOfRandomness) {
 }
 
 }  // namespace
+
+// A layer of spheres runs on between outputs (World::step(false): each step's second half
+// kick and the next one's first in one pass): the run, with rows, snapshots and checkpoints
+// at intervals that fall between steps, ends in the state and the ledger of a world settled
+// at every step, to the bit (its final checkpoint holds both)
+TEST(SphereRun, StepsBetweenOutputsRunOnAndEndInTheSettledState) {
+  using pancake::testing::TempDir;
+  using pancake::testing::write_file;
+  TempDir dir;
+  std::string scene = R"([run]
+duration = 0.1
+threads = 1
+
+[domain]
+length = 6.0
+width = 2.0
+
+[floes]
+diameter = 0.167
+thickness = 0.167
+density = 900.0
+
+[contact]
+stiffness = 167e3
+restitution = 0.25
+friction = 0.35
+
+[barrier]
+position = 2.7
+
+[output]
+series_interval = 0.0123
+snapshot_interval = 0.0371
+checkpoint_interval = 0.029
+)";
+  for (int i = 0; i < 60; ++i) {
+    const double a = 0.71 * i;
+    std::ostringstream place;
+    place.precision(17);
+    place << "\n[[floes.place]]\nposition = [" << 0.5 + 0.19 * (i % 12) << ", " << 0.1 + 0.19 * (i / 12) + 0.01 * std::sin(a)
+          << ", 0.0]\nvelocity = [" << 1.5 * std::cos(a) << ", " << 1.5 * std::sin(1.3 * a)
+          << ", 0.0]\nangular_velocity = [0.0, 0.0, " << 2.0 * std::cos(0.5 * a) << "]\n";
+    scene += place.str();
+  }
+  const auto path = write_file(dir / "spheres.toml", scene);
+  const auto out = dir / "out";
+  const CommandResult r = run_scene(path.string(), out, "-q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  pancake::World w(pancake::load_scene(path));
+  while (w.time() < 0.1 - 0.5 * w.dt()) w.step();
+  const pancake::CheckpointState c = pancake::read_checkpoint(out);
+  EXPECT_EQ(c.world.steps, w.steps());
+  const pancake::FloeArrays& f = c.world.floes;
+  ASSERT_EQ(f.size(), w.floes().size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f.position[i], w.floes().position[i]) << i;
+    EXPECT_EQ(f.velocity[i], w.floes().velocity[i]) << i;
+    EXPECT_EQ(f.angular_velocity[i], w.floes().angular_velocity[i]) << i;
+    EXPECT_EQ(f.orientation[i].coeffs(), w.floes().orientation[i].coeffs()) << i;
+  }
+  EXPECT_EQ(c.world.ledger.dissipated_normal, w.ledger().dissipated_normal);
+  EXPECT_GT(w.ledger().dissipated_normal, 0.0);
+  EXPECT_EQ(c.world.ledger.dissipated_friction, w.ledger().dissipated_friction);
+}

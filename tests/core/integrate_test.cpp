@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include "core/floe_shape.hpp"
 
@@ -192,6 +193,32 @@ TEST(SphereKick, FreeSpheresTakeTheImpulseAndFixedOnesStayAtRest) {
     EXPECT_EQ(f.velocity[i], v) << i;
     EXPECT_EQ(f.angular_velocity[i], w) << i;
   }
+}
+
+TEST(SphereKick, TwiceInOnePassIsTwoKicksToTheBit) {
+  // a step's second half kick and the next step's first, over the same forces, in one pass
+  const FloeShape s = make_floe_shape(0.0, 0.167, 900.0);
+  const MassModel m{s.mass, s.mass, s.inertia};
+  FloeArrays f;
+  for (int i = 0; i < 23; ++i) {
+    const double a = 0.9 * i;
+    f.push_back(static_cast<std::uint32_t>(i), Vec3(i, 0.0, 0.0), Quat::Identity(),
+                Vec3(std::sin(a), -0.2, 0.3 * std::cos(a)), Vec3(0.1, 0.5 * std::sin(a), -1.0), i == 4 || i == 22);
+    f.force[static_cast<std::size_t>(i)] = Vec3(1.0 + i, -2.0 * std::cos(a), 3.0);
+    f.torque[static_cast<std::size_t>(i)] = Vec3(0.25 * std::sin(a), -0.5, 0.125 * i);
+  }
+  FloeArrays twice = f;
+  const double h = 0.7e-3;
+  kick(f, m, RotationScheme::walton_braun, h);
+  kick(f, m, RotationScheme::walton_braun, h);
+  kick_twice(twice, m, h);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(twice.velocity[i], f.velocity[i]) << i;
+    EXPECT_EQ(twice.angular_velocity[i], f.angular_velocity[i]) << i;
+  }
+  EXPECT_EQ(twice.velocity[4], Vec3::Zero());
+  FloeArrays paper = twice;
+  EXPECT_THROW(kick_twice(paper, paper_floe(), h), std::logic_error);
 }
 
 TEST(Drift, BoundsHowFarAnyFloeMoved) {

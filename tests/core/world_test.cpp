@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/scene.hpp"
 
@@ -64,6 +66,108 @@ TEST(World, LedgerClosesWithFloesComingAndGoing) {
   EXPECT_GT(std::abs(e.work_boundary), 1e-3 * e.flowed);
   EXPECT_LT(std::abs(e.relative_error()), 1e-3)
       << "imbalance " << e.imbalance() << " J of " << e.flowed << " J flowed; boundary " << e.work_boundary;
+}
+
+// Spheres (diameter = thickness) in a loose layer with in-plane velocities, colliding with
+// one another and a barrier, under gravity (an effect booked as potential energy): a scene
+// whose steps may run on (World::step(false)). One is fixed.
+Scene sphere_layer_scene() {
+  Scene s;
+  s.path = "(test)";
+  s.run.duration = 1.0;
+  s.run.threads = 1;
+  s.domain.length = 6.0;
+  s.domain.width = 2.0;
+  s.floes.diameter = 0.167;
+  s.floes.thickness = 0.167;
+  s.gravity = GravityConfig{};
+  s.contact = ContactConfig{};
+  BarrierConfig barrier;
+  barrier.position = 2.7;  // the last column of spheres (x = 2.59, radius 0.0835) meets it at once
+  s.barrier = barrier;
+  for (int i = 0; i < 60; ++i) {
+    FloePlacement p;
+    const double a = 0.71 * i;
+    p.position = {0.5 + 0.19 * (i % 12), 0.1 + 0.19 * (i / 12) + 0.01 * std::sin(a), 0.0};  // gaps of 2 cm
+    p.velocity = {1.5 * std::cos(a), 1.5 * std::sin(1.3 * a), 0.0};
+    p.angular_velocity = {0.0, 0.0, 2.0 * std::cos(0.5 * a)};
+    p.fixed = i == 17;
+    s.floes.place.push_back(p);
+  }
+  s.output.snapshot_interval = 0.0;
+  s.output.checkpoint_interval = 0.0;
+  return s;
+}
+
+void expect_same_floes(const FloeArrays& a, const FloeArrays& b, int step) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.position[i], b.position[i]) << "step " << step << " floe " << i;
+    EXPECT_EQ(a.orientation[i].coeffs(), b.orientation[i].coeffs()) << "step " << step << " floe " << i;
+    EXPECT_EQ(a.velocity[i], b.velocity[i]) << "step " << step << " floe " << i;
+    EXPECT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "step " << step << " floe " << i;
+    EXPECT_EQ(a.force[i], b.force[i]) << "step " << step << " floe " << i;
+  }
+}
+
+// Steps that run on do the next step's first half kick with their second, in one pass
+// (kick_twice), and the ledger takes the damping loss from the forces: at every settled step
+// the state and the ledger are those of a run settled at every step, to the bit
+TEST(World, StepsThatRunOnGiveTheSettledStepsBits) {
+  World settled(sphere_layer_scene());
+  World running(sphere_layer_scene());
+  std::size_t contacts = 0;
+  double barrier_peak = 0.0;
+  for (int step = 1; step <= 1400; ++step) {
+    settled.step();
+    const bool settle = step % 7 == 0;
+    running.step(settle);
+    contacts += settled.contact_stats()->contacts;
+    barrier_peak = std::max(barrier_peak, settled.barrier_force());
+    EXPECT_EQ(running.velocities_ahead(), !settle) << "step " << step;
+    if (!settle) {
+      // the positions are the step's whatever the velocities are
+      for (std::size_t i = 0; i < settled.floes().size(); ++i)
+        ASSERT_EQ(running.floes().position[i], settled.floes().position[i]) << "step " << step;
+      EXPECT_THROW(running.ledger(), std::logic_error);
+      EXPECT_THROW(running.save(), std::logic_error);
+      continue;
+    }
+    expect_same_floes(running.floes(), settled.floes(), step);
+    const EnergyLedger a = running.ledger(), b = settled.ledger();
+    EXPECT_EQ(a.kinetic, b.kinetic) << "step " << step;
+    EXPECT_EQ(a.potential, b.potential) << "step " << step;
+    EXPECT_EQ(a.elastic, b.elastic) << "step " << step;
+    EXPECT_EQ(a.dissipated_normal, b.dissipated_normal) << "step " << step;
+    EXPECT_EQ(a.dissipated_friction, b.dissipated_friction) << "step " << step;
+    EXPECT_EQ(a.flowed, b.flowed) << "step " << step;
+  }
+  // the comparison means something only if the dashpots worked, against floes and the barrier
+  EXPECT_GT(contacts, 1000u);
+  EXPECT_GT(settled.ledger().dissipated_normal, 0.01 * settled.ledger().initial_total);
+  EXPECT_GT(barrier_peak, 0.0);
+}
+
+// A floe that is not isotropic, or an effect booked by its power (buoyancy, drag), reads the
+// velocities after the kick: such a world always settles
+TEST(World, WorldsWhoseKicksCannotRunOnAlwaysSettle) {
+  Scene paper = sphere_layer_scene();
+  paper.floes.diameter = 1.0;
+  paper.domain.length = 40.0;
+  for (std::size_t i = 0; i < paper.floes.place.size(); ++i)
+    paper.floes.place[i].position = {1.2 * static_cast<double>(i % 30) + 0.6, i < 30 ? 0.5 : 1.5, 0.0};
+  paper.barrier->position = 39.0;
+  Scene floating = sphere_layer_scene();
+  floating.water = WaterConfig{};
+  for (const Scene& s : {paper, floating}) {
+    World w(s);
+    w.step(false);
+    EXPECT_FALSE(w.velocities_ahead());
+    EXPECT_NO_THROW(w.ledger());
+  }
+  World spheres(sphere_layer_scene());
+  spheres.step(false);
+  EXPECT_TRUE(spheres.velocities_ahead());
 }
 
 }  // namespace
