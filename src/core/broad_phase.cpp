@@ -77,23 +77,41 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
     if (cell_of_[i] >= ncells_) continue;
     const int cx = static_cast<int>(cell_of_[i] / ny_);
     const int cy = static_cast<int>(cell_of_[i] % ny_);
-    // neighbouring rows in y, each once even when the grid has fewer than three rows
-    int rows[3];
-    int nrows = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int r = ((cy + dy) % ny_ + ny_) % ny_;
-      if (std::find(rows, rows + nrows, r) == rows + nrows) rows[nrows++] = r;
+    // the neighbouring rows in y as runs of consecutive cells of a column (a column's cells
+    // are consecutive, and so are their slots in cell_items_): one run of three rows away
+    // from the seam, else each row on its own, each once even when the grid has fewer than
+    // three rows. The pairs are sorted below, so the order they are found in does not matter
+    int run_first[3], run_count[3];
+    int runs = 0;
+    if (cy >= 1 && cy + 1 < ny_) {
+      run_first[0] = cy - 1;
+      run_count[0] = 3;
+      runs = 1;
+    } else {
+      int rows[3];
+      int nrows = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int r = ((cy + dy) % ny_ + ny_) % ny_;
+        if (std::find(rows, rows + nrows, r) == rows + nrows) rows[nrows++] = r;
+      }
+      for (int k = 0; k < nrows; ++k) {
+        run_first[k] = rows[k];
+        run_count[k] = 1;
+      }
+      runs = nrows;
     }
+    const Vec3 xi = positions[i];
     const std::size_t begin = out.size();
     for (int dx = -1; dx <= 1; ++dx) {
       const int x = cx + dx;
       if (x < 0 || x >= nx) continue;
-      for (int k = 0; k < nrows; ++k) {
-        const std::size_t c = static_cast<std::size_t>(x) * ny_ + rows[k];
-        for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+      for (int k = 0; k < runs; ++k) {
+        const std::size_t c = static_cast<std::size_t>(x) * ny_ + run_first[k];
+        const std::uint32_t end = cell_start_[c + run_count[k]];
+        for (std::uint32_t s = cell_start_[c]; s < end; ++s) {
           const std::uint32_t j = cell_items_[s];
           if (j <= i) continue;
-          const Vec3 d = positions[j] - positions[i];
+          const Vec3 d = positions[j] - xi;
           // nearest periodic image in y
           const double shift = image_shift(d.y(), width_);
           const double dy = d.y() + shift;

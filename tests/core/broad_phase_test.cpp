@@ -15,32 +15,36 @@ namespace pancake {
 namespace {
 
 TEST(BroadPhase, MatchesAllPairsWithPeriodicImages) {
-  const double reach = 1.0, width = 8.75;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> ux(0.0, 30.0), uy(0.0, width), uz(-0.3, 0.3);
-  std::vector<Vec3> p(600);
-  for (auto& x : p) x = Vec3(ux(rng), uy(rng), uz(rng));
-  BroadPhase bp(reach, width);
-  std::vector<CandidatePair> pairs;
-  bp.find_pairs(p, pairs);
+  // grids of two and three rows (every row next to the seam) and of eight (runs of three
+  // rows away from it)
+  for (const double width : {2.0, 3.0, 8.75}) {
+    const double reach = 1.0;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> ux(0.0, 30.0), uy(0.0, width), uz(-0.3, 0.3);
+    std::vector<Vec3> p(600);
+    for (auto& x : p) x = Vec3(ux(rng), uy(rng), uz(rng));
+    BroadPhase bp(reach, width);
+    std::vector<CandidatePair> pairs;
+    bp.find_pairs(p, pairs);
 
-  // brute force over all pairs with the minimum image in y
-  std::size_t expected = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = i + 1; j < p.size(); ++j) {
-      Vec3 d = p[j] - p[i];
-      d.y() -= width * std::round(d.y() / width);
-      if (d.squaredNorm() < reach * reach) ++expected;
+    // brute force over all pairs with the minimum image in y
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        Vec3 d = p[j] - p[i];
+        d.y() -= width * std::round(d.y() / width);
+        if (d.squaredNorm() < reach * reach) ++expected;
+      }
+    EXPECT_EQ(pairs.size(), expected) << "width " << width;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const CandidatePair& c = pairs[k];
+      EXPECT_LT(c.a, c.b);
+      if (k > 0) {
+        EXPECT_TRUE(pairs[k - 1].a < c.a || (pairs[k - 1].a == c.a && pairs[k - 1].b < c.b));
+      }
+      const Vec3 d = p[c.b] + Vec3(0, c.shift_y, 0) - p[c.a];
+      EXPECT_LT(d.norm(), reach) << "width " << width;
     }
-  EXPECT_EQ(pairs.size(), expected);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const CandidatePair& c = pairs[k];
-    EXPECT_LT(c.a, c.b);
-    if (k > 0) {
-      EXPECT_TRUE(pairs[k - 1].a < c.a || (pairs[k - 1].a == c.a && pairs[k - 1].b < c.b));
-    }
-    const Vec3 d = p[c.b] + Vec3(0, c.shift_y, 0) - p[c.a];
-    EXPECT_LT(d.norm(), reach);
   }
 }
 
