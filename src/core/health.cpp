@@ -55,10 +55,14 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
     for (; j < m; ++j) tail += a[j];
     return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))).sum() + tail;
   };
+  // (what the step's passes saw finite as they wrote it, World::*_known_finite, is not read
+  // again: in a sphere layer's step that running on, only the orientations)
   const std::size_t n = f.size();
-  const double sum = (flat_sum(f.position.data()->data(), 3 * n) + flat_sum(f.velocity.data()->data(), 3 * n)) +
-                     (flat_sum(f.angular_velocity.data()->data(), 3 * n) +
-                      flat_sum(f.orientation.data()->coeffs().data(), 4 * n));
+  const double positions = world.positions_known_finite() ? 0.0 : flat_sum(f.position.data()->data(), 3 * n);
+  const double velocities = world.velocities_known_finite() ? 0.0
+                                                            : flat_sum(f.velocity.data()->data(), 3 * n) +
+                                                                  flat_sum(f.angular_velocity.data()->data(), 3 * n);
+  const double sum = (positions + velocities) + flat_sum(f.orientation.data()->coeffs().data(), 4 * n);
   for (std::size_t i = 0; !std::isfinite(sum) && i < f.size(); ++i) {
     if (f.position[i].allFinite() && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite() &&
         f.orientation[i].coeffs().allFinite())

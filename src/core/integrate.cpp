@@ -1,6 +1,7 @@
 #include "core/integrate.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -28,6 +29,11 @@ Quat cayley_unscaled(const Vec3& rotation) {
 // Each lane is the same IEEE operations, so the bits are those of one floe at a time, and of
 // any thread count.
 using Lanes = Eigen::Array2d;
+
+// x - x is +0 for a finite x and a NaN for a NaN or an infinity: its bits, ORed over what a
+// pass wrote, stay zero exactly while every number is finite (an OR does not wait on the last
+// one as a running sum waits on its additions)
+inline std::uint64_t nonfinite_bits(double x) { return std::bit_cast<std::uint64_t>(x - x); }
 
 struct Vec3Lanes {
   Lanes x, y, z;
@@ -119,45 +125,62 @@ void restore_fixed(const std::uint8_t* fixed, std::size_t n, Vec3* velocity, Vec
 
 // x += dt v for the n floes, over the arrays' numbers in packed pairs (a fixed floe's velocity
 // is zero, so its position stays as it is); returns drift's bound on how far a floe moved
-double advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, double dt) {
+Drift advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, double dt) {
   double* x = position->data();
   const double* v = velocity->data();
   const std::size_t m = 3 * n;
   // blocks of numbers, each with its own largest |dt v| in lanes, reduced over the blocks
   constexpr std::size_t block = 512;
   const std::size_t blocks = (m + block - 1) / block;
-  auto advance = [x_ = x, v_ = v, m, dt_ = dt](std::size_t b) {
+  auto advance = [x_ = x, v_ = v, m, dt_ = dt](std::size_t b, std::uint64_t& bits) {
     // the captures in locals: the closure's own copies might alias the stores into x, and
     // were loaded again for each pair
     double* const x = x_;
     const double* const v = v_;
     const double dt = dt_;
     const std::size_t begin = b * block, end = std::min(m, begin + block);
-    Lanes largest = Lanes::Zero();
+    // (x - x is 0 for a finite x and NaN otherwise: summed, 0 while every position is finite;
+    // four sums, one for each pair of an unrolled four, so that the pass does not wait on
+    // each addition as it would with one)
+    Lanes largest = Lanes::Zero(), watch[4] = {Lanes::Zero(), Lanes::Zero(), Lanes::Zero(), Lanes::Zero()};
     std::size_t j = begin;
+    for (; j + 8 <= end; j += 8)
+      for (int u = 0; u < 4; ++u) {
+        const Lanes d = dt * Lanes::Map(v + j + 2 * u);
+        const Lanes moved = Lanes::Map(x + j + 2 * u) + d;
+        Lanes::Map(x + j + 2 * u) = moved;
+        largest = largest.max(d.abs());
+        watch[u] += moved - moved;
+      }
     for (; j + 2 <= end; j += 2) {
       const Lanes d = dt * Lanes::Map(v + j);
-      Lanes::Map(x + j) += d;
+      const Lanes moved = Lanes::Map(x + j) + d;
+      Lanes::Map(x + j) = moved;
       largest = largest.max(d.abs());
+      watch[0] += moved - moved;
     }
+    const Lanes watched = (watch[0] + watch[1]) + (watch[2] + watch[3]);
     double most = largest.maxCoeff();
     if (j < end) {
       const double d = dt * v[j];
       x[j] += d;
       most = std::max(most, std::abs(d));
+      bits |= nonfinite_bits(x[j]);
     }
+    bits |= nonfinite_bits(watched[0]) | nonfinite_bits(watched[1]);
     return most;
   };
   double most = 0.0;
+  std::uint64_t bits = 0;
   if (parallel_loop(n)) {
-#pragma omp parallel for schedule(static) reduction(max : most)
-    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b));
+#pragma omp parallel for schedule(static) reduction(max : most) reduction(| : bits)
+    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b, bits));
   } else {
-    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b));
+    for (std::size_t b = 0; b < blocks; ++b) most = std::max(most, advance(b, bits));
   }
   // |move| <= sqrt(3) max |component|; the rest of the factor covers the round-off of the
   // products and sums (relative 1e-16), with room to spare
-  return 1.75 * most;
+  return {1.75 * most, bits == 0};
 }
 
 }  // namespace
@@ -280,7 +303,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
   });
 }
 
-void kick_twice(FloeArrays& floes, const MassModel& mass, double h) {
+bool kick_twice(FloeArrays& floes, const MassModel& mass, double h) {
   if (!mass.isotropic()) throw std::logic_error("kick_twice: the floes are not isotropic");
   // kick's isotropic pass, each number kicked twice (the first result kept in a register)
   const double h_inv_m = h * (1.0 / mass.translational_mass);
@@ -290,16 +313,21 @@ void kick_twice(FloeArrays& floes, const MassModel& mass, double h) {
   double* w = floes.angular_velocity.data()->data();
   const double* f = floes.force.data()->data();
   const double* t = floes.torque.data()->data();
-  PANCAKE_FOR_EACH_INDEX(parallel_loop(n), j, 3 * n, {
+  std::uint64_t bits = 0;
+  PANCAKE_FOR_EACH_INDEX_OR(parallel_loop(n), j, 3 * n, bits, {
     const double vj = v[j] + h_inv_m * f[j];
     const double wj = w[j] + h_inv_i * t[j];
-    v[j] = vj + h_inv_m * f[j];
-    w[j] = wj + h_inv_i * t[j];
+    const double v_next = vj + h_inv_m * f[j];
+    const double w_next = wj + h_inv_i * t[j];
+    v[j] = v_next;
+    w[j] = w_next;
+    bits |= nonfinite_bits(v_next) | nonfinite_bits(w_next);
   });
   restore_fixed(floes.fixed.data(), n, floes.velocity.data(), floes.angular_velocity.data());
+  return bits == 0;
 }
 
-double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
+Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
   const std::uint8_t* fixed = floes.fixed.data();  // in locals, as in kick
   const Vec3* velocity = floes.velocity.data();

@@ -85,13 +85,21 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 // kick(h) twice over the same forces, in one pass: a step's second half kick and the next
 // step's first, with the same numbers as the two. For isotropic floes only (mass.isotropic()),
 // whose kick is a pass over the arrays' numbers, bound by its stores: half of them are saved
-void kick_twice(FloeArrays& floes, const MassModel& mass, double h);
+// Returns whether every velocity and angular velocity it computed is finite (false when one
+// is not, or was not before a fixed floe's was put back to zero).
+bool kick_twice(FloeArrays& floes, const MassModel& mass, double h);
 
-// x += dt v and the orientation advanced over dt with the half-step angular velocity.
-// Returns a bound on how far any floe moved (m): 1.75 (more than sqrt 3) times the largest
-// |dt v| of any velocity component; +inf when a velocity is infinite (a NaN may go unseen: a
-// pair with a NaN position is out of reach whatever the neighbour list does)
-double drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
+// What a drift reports.
+// bound: how far any floe moved (m), at most 1.75 (more than sqrt 3) times the largest |dt v|
+// of any velocity component; +inf when a velocity is infinite (a NaN may go unseen: a pair
+// with a NaN position is out of reach whatever the neighbour list does).
+// positions_finite: every position it wrote is finite (false when one is not).
+struct Drift {
+  double bound = 0.0;
+  bool positions_finite = true;
+};
+// x += dt v and the orientation advanced over dt with the half-step angular velocity
+Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
 
 // 1/sqrt(n2), the factor that makes a quaternion of squared norm n2 a unit one. A turn of
 // w dt from a unit quaternion gives n2 - 1 of about (w dt)²/8, a few 1e-7 in a pile, and there

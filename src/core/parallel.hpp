@@ -67,4 +67,19 @@ inline bool parallel_loop(std::size_t n) { return n >= parallel_min_floes && max
     }                                                                  \
   } while (false)
 
+// PANCAKE_FOR_EACH_INDEX whose BODY also ORs into the std::uint64_t `bits` (the caller's),
+// which the threads' parts are ORed into at the end (an OpenMP reduction). (The first
+// parameter is not named `parallel`: the pragma's word would be replaced by it.)
+#define PANCAKE_PRAGMA(...) _Pragma(#__VA_ARGS__)
+#define PANCAKE_FOR_EACH_INDEX_OR(threaded, i, count, bits, ...)                        \
+  do {                                                                                 \
+    const std::size_t pancake_count_ = (count);                                        \
+    if (threaded) {                                                                    \
+      PANCAKE_PRAGMA(omp parallel for schedule(static) reduction(| : bits))            \
+      for (std::size_t i = 0; i < pancake_count_; ++i) __VA_ARGS__                     \
+    } else {                                                                           \
+      for (std::size_t i = 0; i < pancake_count_; ++i) __VA_ARGS__                     \
+    }                                                                                  \
+  } while (false)
+
 }  // namespace pancake

@@ -214,20 +214,22 @@ void World::integrate_positions() {
   const auto t0 = Clock::now();
   // (already made with the last step's second, when that step ran on)
   if (!velocities_ahead_) kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
-  const double moved = drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
-  if (contacts_) contacts_->floes_moved(moved);
+  const Drift d = drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
+  positions_finite_ = d.positions_finite;
+  if (contacts_) contacts_->floes_moved(d.bound);
   times_.integrate += seconds_since(t0);
 }
 
 void World::integrate_velocities() {
   const auto t0 = Clock::now();
   kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
+  velocities_finite_ = false;  // (this kick does not look)
   times_.integrate += seconds_since(t0);
 }
 
 void World::integrate_velocities_on() {
   const auto t0 = Clock::now();
-  kick_twice(floes_, mass_, 0.5 * dt_.chosen);
+  velocities_finite_ = kick_twice(floes_, mass_, 0.5 * dt_.chosen);
   times_.integrate += seconds_since(t0);
 }
 
@@ -242,6 +244,7 @@ void World::apply_boundaries() {
   if (inflow_ && time_ + dt_.chosen >= next_inflow_) {
     const double g = scene_.gravity ? scene_.gravity->g : 0.0;
     const Inflow::Exchange ex = inflow_->apply(floes_, next_id_, time_ + dt_.chosen, mass_, g);
+    if (ex.added > 0) positions_finite_ = velocities_finite_ = false;  // the health check looks at all
     ledger_.work_boundary += ex.energy;
     ledger_.flowed += std::abs(ex.energy);
     next_inflow_ += inflow_check_interval;
@@ -388,6 +391,7 @@ void World::restore(const Snapshot& s) {
   next_id_ = s.next_id;
   floes_ = s.floes;
   velocities_ahead_ = false;  // a saved state is settled
+  positions_finite_ = velocities_finite_ = false;
   ledger_ = s.ledger;
   previous_potential_ = ledger_.potential;
   // forces and torques of the saved step travel with the floes: nothing is recomputed, so a

@@ -67,6 +67,11 @@ class World {
   // takes velocities that are ahead back by half a kick, to round-off (v - h F / m): for a
   // run that stopped on a numerical failure, whose state is written for inspection
   void settle_velocities();
+  // the last step's passes saw every position they wrote finite (the drift), or every
+  // velocity and angular velocity (a kick_twice), and no floe came in since: the health check
+  // need not read them again (false says only that it must look)
+  bool positions_known_finite() const { return positions_finite_; }
+  bool velocities_known_finite() const { return velocities_finite_; }
   // every floe's velocity predicted in one pass each step even where no effect needs it (where
   // one does, drag, it always is): the contacts then read it instead of predicting their
   // floes' own. The same bits either way; for tests, which compare the two
@@ -140,6 +145,7 @@ class World {
   std::uint64_t steps_ = 0;
   bool kicks_can_run_on_ = false;  // step(false) may kick twice in one pass (isotropic floes, no power terms)
   bool velocities_ahead_ = false;  // velocities_ahead()
+  bool positions_finite_ = false, velocities_finite_ = false;  // *_known_finite()
   double previous_potential_ = 0.0;
   // velocities at the force evaluation, predicted from the half step with the last forces
   std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;

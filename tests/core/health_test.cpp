@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/world.hpp"
 #include "scene_builders.hpp"
 
@@ -40,6 +42,42 @@ TEST(Health, NamesTheFloeWhoseStateIsNotFiniteWhereverItSits) {
     EXPECT_EQ(problem->what, "the state is not finite (NaN or infinity)");
     ASSERT_EQ(problem->floes.size(), 1u);
     EXPECT_EQ(problem->floes[0], w.floes().id[static_cast<std::size_t>(slot)]) << "slot " << slot;
+  }
+}
+
+// After the first step the check does not read again what the step's passes saw finite as
+// they wrote it (World::positions_known_finite, velocities_known_finite): floe 9 flies at
+// half the largest double, dt v is finite, and its x overflows after some hundred drifts.
+// Stepped settled (paper floes and spheres) and running on (spheres), the check agrees with
+// a look at every floe at every step, and names floe 9 from the step its x overflows
+TEST(Health, AStateThatStopsBeingFiniteLaterIsFoundAtThatStep) {
+  for (const bool spheres : {false, true}) {
+    for (const bool settle : {true, false}) {
+      if (!spheres && !settle) continue;
+      Scene s = row_of_floes(-1);
+      if (spheres) s.floes.diameter = s.floes.thickness;
+      s.floes.place[9].velocity = {0.5 * std::numeric_limits<double>::max(), 0.0, 0.0};
+      World w(s);
+      int first_bad = 0;
+      for (int step = 1; step <= 1000 && first_bad == 0; ++step) {
+        w.step(settle);
+        bool finite = true;
+        for (std::size_t i = 0; i < w.floes().size(); ++i)
+          finite = finite && w.floes().position[i].allFinite() && w.floes().velocity[i].allFinite();
+        const auto problem = check_health(w, false);
+        ASSERT_EQ(problem.has_value(), !finite) << "step " << step << " spheres " << spheres;
+        if (problem) {
+          first_bad = step;
+          EXPECT_EQ(problem->what, "the state is not finite (NaN or infinity)");
+          ASSERT_EQ(problem->floes.size(), 1u);
+          EXPECT_EQ(problem->floes[0], w.floes().id[9]);
+        }
+      }
+      EXPECT_GT(first_bad, 50) << "the overflow should come long after the first step";
+      if (spheres && !settle) {
+        EXPECT_TRUE(w.velocities_ahead());
+      }
+    }
   }
 }
 

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <string>
 #include <stdexcept>
 
 #include "core/floe_shape.hpp"
@@ -221,6 +223,44 @@ TEST(SphereKick, TwiceInOnePassIsTwoKicksToTheBit) {
   EXPECT_THROW(kick_twice(paper, paper_floe(), h), std::logic_error);
 }
 
+TEST(WatchedPasses, TheDriftAndKickTwiceSayWhetherWhatTheyWroteIsFinite) {
+  // what lets the health check skip reading the positions and velocities again: drift's
+  // positions_finite and kick_twice's result are true exactly when all they wrote is finite.
+  // A NaN or an infinity in one floe's velocity, force or torque, in any slot (the packed
+  // pairs' two lanes, either side of the positions' blocks, the last floe), or a position
+  // that overflows
+  const FloeShape shape = make_floe_shape(0.0, 0.167, 900.0);
+  const MassModel sphere{shape.mass, shape.mass, shape.inertia};
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::size_t slot : {0u, 1u, 170u, 171u, 300u}) {
+    for (int bad = 0; bad < 5; ++bad) {
+      FloeArrays f;
+      for (int i = 0; i < 301; ++i) {
+        const double a = 0.37 * i;
+        f.push_back(static_cast<std::uint32_t>(i), Vec3(i, 2.0, 0.0), Quat::Identity(),
+                    Vec3(std::sin(a), std::cos(3 * a), 0.5 * std::sin(2 * a)), Vec3(0.0, 0.1 * std::cos(a), 1.0), i == 150);
+        f.force[static_cast<std::size_t>(i)] = Vec3(1.0, -2.0, 0.5 * i);
+        f.torque[static_cast<std::size_t>(i)] = Vec3(0.01, 0.02 * std::sin(a), -0.03);
+      }
+      if (bad == 1) f.velocity[slot].y() = nan;
+      if (bad == 2) f.force[slot].z() = inf;
+      if (bad == 3) f.torque[slot].x() = nan;
+      if (bad == 4) f.position[slot].x() = std::numeric_limits<double>::max(), f.velocity[slot].x() = 1e300;
+      const std::string where = "slot " + std::to_string(slot) + " case " + std::to_string(bad);
+      const double dt = 1e-3;
+      bool positions_finite = true, velocities_finite = true;
+      const Drift d = drift(f, sphere, RotationScheme::walton_braun, dt);
+      for (std::size_t i = 0; i < f.size(); ++i) positions_finite = positions_finite && f.position[i].allFinite();
+      EXPECT_EQ(d.positions_finite, positions_finite) << where;
+      const bool kicked = kick_twice(f, sphere, 0.5 * dt);
+      for (std::size_t i = 0; i < f.size(); ++i)
+        velocities_finite = velocities_finite && f.velocity[i].allFinite() && f.angular_velocity[i].allFinite();
+      EXPECT_EQ(kicked, velocities_finite) << where;
+      EXPECT_EQ(bad == 0, positions_finite && velocities_finite) << where;
+    }
+  }
+}
+
 TEST(Drift, BoundsHowFarAnyFloeMoved) {
   // every scheme moves x by dt v; drift's bound (for the neighbour list) is at least the
   // largest move and at most 1.75 times the largest |dt v| of any component
@@ -237,7 +277,7 @@ TEST(Drift, BoundsHowFarAnyFloeMoved) {
       f.velocity[120] = Vec3(0.3, -2.5, 0.2);  // the fastest component
       const FloeArrays before = f;
       const double dt = 1e-3;
-      const double bound = drift(f, m, scheme, dt);
+      const double bound = drift(f, m, scheme, dt).bound;
       double farthest = 0.0;
       for (std::size_t i = 0; i < f.size(); ++i) {
         EXPECT_EQ(f.position[i], before.position[i] + dt * before.velocity[i]) << i;
