@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/scene.hpp"
+#include "scene_builders.hpp"
 
 namespace pancake {
 namespace {
@@ -18,10 +19,7 @@ namespace {
 // orbits (radius H/2 = 1.75 m) across x = 0 and leave, the inflow refills the zone, and the
 // layer drifts into the barrier.
 Scene paper_inflow_scene(double duration) {
-  Scene s;
-  s.path = "(test)";
-  s.run.duration = duration;
-  s.run.threads = 1;
+  Scene s = testing::bare_scene(duration);
   s.domain.length = 30.0;
   s.domain.width = 8.75;
   s.floes.concentration = 0.5;
@@ -41,8 +39,6 @@ Scene paper_inflow_scene(double duration) {
   inflow.concentration = 0.5;
   inflow.zone = 10.0;
   s.inflow = inflow;
-  s.output.snapshot_interval = 0.0;
-  s.output.checkpoint_interval = 0.0;
   return s;
 }
 
@@ -72,10 +68,7 @@ TEST(World, LedgerClosesWithFloesComingAndGoing) {
 // one another and a barrier, under gravity (an effect booked as potential energy): a scene
 // whose steps may run on (World::step(false)). One is fixed.
 Scene sphere_layer_scene() {
-  Scene s;
-  s.path = "(test)";
-  s.run.duration = 1.0;
-  s.run.threads = 1;
+  Scene s = testing::bare_scene(1.0);
   s.domain.length = 6.0;
   s.domain.width = 2.0;
   s.floes.diameter = 0.167;
@@ -94,8 +87,6 @@ Scene sphere_layer_scene() {
     p.fixed = i == 17;
     s.floes.place.push_back(p);
   }
-  s.output.snapshot_interval = 0.0;
-  s.output.checkpoint_interval = 0.0;
   return s;
 }
 
