@@ -56,7 +56,7 @@ std::optional<NumericalProblem> check_health(const World& world, bool check_ener
     return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))).sum() + tail;
   };
   // (what the step's passes saw finite as they wrote it, World::*_known_finite, is not read
-  // again: in a sphere layer's step that running on, only the orientations)
+  // again: in the steps of a sphere layer that run on, only the orientations are)
   const std::size_t n = f.size();
   const double positions = world.positions_known_finite() ? 0.0 : flat_sum(f.position.data()->data(), 3 * n);
   const double velocities = world.velocities_known_finite() ? 0.0

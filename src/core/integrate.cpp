@@ -124,7 +124,8 @@ void restore_fixed(const std::uint8_t* fixed, std::size_t n, Vec3* velocity, Vec
 }
 
 // x += dt v for the n floes, over the arrays' numbers in packed pairs (a fixed floe's velocity
-// is zero, so its position stays as it is); returns drift's bound on how far a floe moved
+// is zero, so its position stays as it is); returns drift's bound on how far a floe moved and
+// whether every position is finite
 Drift advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, double dt) {
   double* x = position->data();
   const double* v = velocity->data();

@@ -84,7 +84,7 @@ void kick(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, doubl
 
 // kick(h) twice over the same forces, in one pass: a step's second half kick and the next
 // step's first, with the same numbers as the two. For isotropic floes only (mass.isotropic()),
-// whose kick is a pass over the arrays' numbers, bound by its stores: half of them are saved
+// whose kick is a pass over the arrays' numbers, bound by its stores: half of them are saved.
 // Returns whether every velocity and angular velocity it computed is finite (false when one
 // is not, or was not before a fixed floe's was put back to zero).
 bool kick_twice(FloeArrays& floes, const MassModel& mass, double h);
