@@ -31,8 +31,12 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
 
 std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
+  motion_ += motion_reported_ ? 2.0 * step_motion_ : std::numeric_limits<double>::infinity();
+  motion_reported_ = false;
   if (neighbours_.rebuilds() != separation_list_) {
     separation_.assign(neighbours_.listed_count(), Vec3::Zero());
+    clear_until_.assign(neighbours_.listed_count(), -std::numeric_limits<double>::infinity());
+    motion_ = 0.0;
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
@@ -47,6 +51,7 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   balance_blocks(nb);
   blocks_.resize(nb);
   block_candidates_.resize(nb);
+  if (skipped_.size() < nb) skipped_.resize(nb);
   block_floes_.assign(nb + 1, n);
   block_floes_[0] = 0;
   for (std::size_t t = 1; t < nb; ++t)
@@ -56,7 +61,8 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
 
 void ContactStage::find_in_block(const FloeArrays& floes, std::size_t t) {
   neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value);
-  find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value);
+  find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value,
+             skipped_[t].value);
 }
 
 void ContactStage::find_contacts(const FloeArrays& floes) {
@@ -101,13 +107,25 @@ void ContactStage::balance_blocks(std::size_t nb) {
   std::fill(block_seconds_.begin(), block_seconds_.end(), 0.0);
 }
 
+std::uint64_t ContactStage::pairs_skipped() const {
+  std::uint64_t n = 0;
+  for (const Padded<std::uint64_t>& s : skipped_) n += s.value;
+  return n;
+}
+
 void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
-                              const std::vector<CandidatePair>& candidates, std::vector<Active>& out) {
+                              const std::vector<CandidatePair>& candidates, std::vector<Active>& out,
+                              std::uint64_t& skipped) {
   out.clear();
   std::size_t k = 0;
   const std::size_t end = candidates.size();
   // spheres (r1 = 0) touch along their centre line: no axes, no closest-point search
   const bool spheres = !(shape_.r1 > 0.0);
+  // core disks this far apart press nowhere: past reach no single point, and past the face
+  // window (half of r2 beyond reach) no face point (floe_floe_contact's first test), with a
+  // margin far above the bounds' round-off
+  const double reach = 2.0 * shape_.r2;
+  const double apart_distance = reach + 0.5 * shape_.r2 + 1e-9 * (shape_.r1 + reach);
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -116,10 +134,21 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
       return;
     }
+    double& clear_until = clear_until_[p.listed];
+    if (motion_ < clear_until) {
+      ++skipped;
+      return;
+    }
     const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
     const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y), floe_axis(floes.orientation[p.b]), shape_.r1};
     const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
-    if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
+    if (g.touching) {
+      out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
+    } else {
+      // (g.distance: the core disks' distance or a lower bound on it; 0 where not computed)
+      const double spare = g.distance - apart_distance;
+      if (spare > 0.0 && skip_apart_) clear_until = motion_ + spare;
+    }
   };
   if (!barrier_x_) {
     // no barrier: the candidates alone, in their order (a floe without any costs nothing;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -90,8 +91,19 @@ class ContactStage {
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const std::vector<Vec3>& velocity,
                                         const std::vector<Vec3>& angular_velocity, double dt);
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
+  // every candidate pair through the narrow phase, none skipped for being proven apart
+  // before (clear_until_): the same bits either way; for tests, which compare the two
+  void check_every_pair() { skip_apart_ = false; }
+  // candidate pairs skipped so far for being proven apart at an earlier step
+  std::uint64_t pairs_skipped() const;
   // every floe has moved at most `bound` (m) since the last find (NeighbourList::moved)
-  void floes_moved(double bound) { neighbours_.moved(bound); }
+  // and turned by at most `turn` (rad; +inf: unknown), which with the move bounds how far any
+  // point of a core disk went
+  void floes_moved(double bound, double turn = std::numeric_limits<double>::infinity()) {
+    neighbours_.moved(bound);
+    step_motion_ = bound + shape_.r1 * turn;
+    motion_reported_ = true;
+  }
 
   // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
   // act through: the one that closed this step (now) and the one that opens the next (later).
@@ -160,7 +172,7 @@ class ContactStage {
   // the contacts of floes [first, last), whose candidate pairs (in order) are given, into out,
   // in slot order
   void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
-                  const std::vector<CandidatePair>& candidates, std::vector<Active>& out);
+                  const std::vector<CandidatePair>& candidates, std::vector<Active>& out, std::uint64_t& skipped);
   // the cuts between nb blocks, from the last step's times
   void balance_blocks(std::size_t nb);
   // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
@@ -203,6 +215,19 @@ class ContactStage {
   // rebuilt (its pairs then change places).
   std::vector<Vec3> separation_;
   std::uint64_t separation_list_ = ~std::uint64_t{0};  // the list's rebuild it belongs to
+  // Pairs proven apart with room to spare skip their narrow phase until the floes may have
+  // closed that room. motion_: twice the sum, since the list's rebuild, of how far any point
+  // of a core disk may have moved each step (each of the pair's two disks; +inf when a step
+  // was not reported). A pair found apart with its core disks at least d apart (a lower
+  // bound) cannot press while they are farther than reach plus the face window; it is skipped
+  // while motion_ < clear_until_[listed] = motion_ then + d - that. It only saves work: a
+  // skipped pair is one the narrow phase would find apart or (a face candidate) pressing at
+  // no point, whose forces are zero.
+  std::vector<double> clear_until_;
+  double motion_ = 0.0, step_motion_ = 0.0;
+  bool motion_reported_ = false;
+  bool skip_apart_ = true;                          // check_every_pair()
+  std::vector<Padded<std::uint64_t>> skipped_;      // per block: pairs_skipped()
   ContactStepStats stats_;
 };
 

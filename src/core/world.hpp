@@ -76,6 +76,12 @@ class World {
   // one does, drag, it always is): the contacts then read it instead of predicting their
   // floes' own. The same bits either way; for tests, which compare the two
   void predict_every_floe() { predict_all_ = true; }
+  // every candidate pair through the narrow phase each step (ContactStage::check_every_pair);
+  // the same bits either way; for tests
+  void check_every_pair() {
+    if (contacts_) contacts_->check_every_pair();
+  }
+  const ContactStage* contact_stage() const { return contacts_.get(); }
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }

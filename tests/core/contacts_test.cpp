@@ -310,6 +310,53 @@ TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
   }
 }
 
+TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
+  // A candidate pair found apart with room to spare skips the narrow phase until the floes
+  // may have closed that room (the drift's bounds on how far any floe moved and turned). Two
+  // layers of tilted, spinning disks with gaps of a tenth of a diameter, thrown at one another
+  // under gravity, a barrier through the last column: at every step the same bits as with
+  // every pair checked, while many pairs were skipped and many pressed
+  auto layers = [] {
+    Scene s = contact_scene(0.25, 0.35, 1.0);
+    s.gravity = GravityConfig{};
+    BarrierConfig barrier;
+    barrier.position = 11.0;
+    s.barrier = barrier;
+    const double spacing = 1.1;
+    for (int layer = 0; layer < 2; ++layer)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) {
+          const double k = 6 * j + i + 50 * layer;
+          const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), 0.17 * layer};
+          const Vec3d v{0.6 * std::sin(k), 0.6 * std::cos(1.3 * k), 0.05 * std::sin(0.4 * k)};
+          const Vec3d n{0.08 * std::sin(2.1 * k), 0.08 * std::cos(0.7 * k), 1.0};
+          s.floes.place.push_back(floe_at(p, v, n, k == 7, {0.6 * std::cos(k), 0.4 * std::sin(k), 1.5}));
+        }
+    return s;
+  };
+  World skipping(layers()), checking(layers());
+  checking.check_every_pair();
+  std::size_t pressed = 0;
+  for (int step = 0; step < 400; ++step) {
+    skipping.step();
+    checking.step();
+    pressed += skipping.contact_stats()->contacts;
+    const FloeArrays& a = skipping.floes();
+    const FloeArrays& b = checking.floes();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.position[i], b.position[i]) << "floe " << i << ", step " << step;
+      ASSERT_EQ(a.velocity[i], b.velocity[i]) << "floe " << i << ", step " << step;
+      ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "floe " << i << ", step " << step;
+      ASSERT_EQ(a.orientation[i].coeffs(), b.orientation[i].coeffs()) << "floe " << i << ", step " << step;
+    }
+    ASSERT_EQ(skipping.ledger().dissipated_normal, checking.ledger().dissipated_normal) << "step " << step;
+    ASSERT_EQ(skipping.ledger().dissipated_friction, checking.ledger().dissipated_friction) << "step " << step;
+  }
+  EXPECT_EQ(checking.contact_stage()->pairs_skipped(), 0u);
+  EXPECT_GT(skipping.contact_stage()->pairs_skipped(), 5000u);
+  EXPECT_GT(pressed, 1000u);
+}
+
 TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
   // The stepping code finds each block's contacts and evaluates them in one pass of the
   // threads; the stage's two calls, one after the other, must give the same forces, torques,
