@@ -93,7 +93,10 @@ class ContactStage {
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
   // every candidate pair through the narrow phase, none skipped for being proven apart
   // before (clear_until_): the same bits either way; for tests, which compare the two
-  void check_every_pair() { skip_apart_ = false; }
+  void check_every_pair() {
+    skip_apart_ = false;
+    clear_until_.assign(clear_until_.size(), -std::numeric_limits<double>::infinity());
+  }
   // candidate pairs skipped so far for being proven apart at an earlier step
   std::uint64_t pairs_skipped() const;
   // every floe has moved at most `bound` (m) since the last find (NeighbourList::moved)

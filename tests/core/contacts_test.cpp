@@ -260,11 +260,32 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
   EXPECT_GT(checked, 100000);
 }
 
+// Two layers of 6 x 6 disks of the given diameter under gravity (contact: e = 0.25, mu =
+// 0.35), the upper one offset by half a spacing and lifted by `lift`: velocities of up to
+// `speed` (0.4 of it vertically), axes tilted by up to `tilt`, spins scaled by `spin`; floe 7
+// fixed
+Scene two_layers(double diameter, double spacing, double lift, double speed, double tilt, double spin) {
+  Scene s = contact_scene(0.25, 0.35, 1.0);
+  s.floes.diameter = diameter;
+  s.gravity = GravityConfig{};
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) {
+        const double k = 6 * j + i + 50 * layer;
+        const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), lift * layer};
+        const Vec3d v{speed * std::sin(k), speed * std::cos(1.3 * k), 0.4 * speed * std::sin(0.4 * k)};
+        const Vec3d n{tilt * std::sin(2.1 * k), tilt * std::cos(0.7 * k), 1.0};
+        s.floes.place.push_back(floe_at(p, v, n, k == 7, {0.3 * spin * std::cos(k), 0.2 * spin * std::sin(k), 0.5 * spin}));
+      }
+  return s;
+}
+
 // Each thread finds and evaluates the contacts of its own block of floes, with cuts that follow
 // the last step's times; the forces are then summed in contact order. A pile pressed together
 // from the start (two layers, the upper one resting half on four floes of the lower, every
 // floe tilted and moving a little) must step to the same bits on any number of threads,
 // wherever the cuts fall, and when the count changes between steps (as run.threads = 0 does).
+
 TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
   // Without drag each contact predicts its two floes' velocities at the force evaluation from
   // their last forces, before the step clears them; with it one pass predicts every floe's.
@@ -272,23 +293,7 @@ TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
   // prediction), one floe fixed: the two give the same bits at every step. Spheres too (the
   // isotropic prediction).
   for (double diameter : {1.0, 0.167}) {
-    auto pile = [diameter] {
-      Scene s = contact_scene(0.25, 0.35, 1.0);
-      s.floes.diameter = diameter;
-      GravityConfig g;
-      s.gravity = g;
-      const double spacing = 0.985 * diameter;
-      for (int layer = 0; layer < 2; ++layer)
-        for (int i = 0; i < 6; ++i)
-          for (int j = 0; j < 6; ++j) {
-            const double k = 6 * j + i + 50 * layer;
-            const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), 0.16 * layer};
-            const Vec3d v{0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.02 * std::sin(0.4 * k)};
-            const Vec3d n{0.05 * std::sin(2.1 * k), 0.05 * std::cos(0.7 * k), 1.0};
-            s.floes.place.push_back(floe_at(p, v, n, k == 7, {0.3 * std::cos(k), 0.2 * std::sin(k), 0.5}));
-          }
-      return s;
-    };
+    auto pile = [diameter] { return two_layers(diameter, 0.985 * diameter, 0.16, 0.05, 0.05, 1.0); };
     World per_contact(pile()), whole_pass(pile());
     whole_pass.predict_every_floe();
     std::size_t most = 0;
@@ -317,21 +322,10 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
   // under gravity, a barrier through the last column: at every step the same bits as with
   // every pair checked, while many pairs were skipped and many pressed
   auto layers = [] {
-    Scene s = contact_scene(0.25, 0.35, 1.0);
-    s.gravity = GravityConfig{};
+    Scene s = two_layers(1.0, 1.1, 0.17, 0.6, 0.08, 2.0);
     BarrierConfig barrier;
     barrier.position = 11.0;
     s.barrier = barrier;
-    const double spacing = 1.1;
-    for (int layer = 0; layer < 2; ++layer)
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j) {
-          const double k = 6 * j + i + 50 * layer;
-          const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), 0.17 * layer};
-          const Vec3d v{0.6 * std::sin(k), 0.6 * std::cos(1.3 * k), 0.05 * std::sin(0.4 * k)};
-          const Vec3d n{0.08 * std::sin(2.1 * k), 0.08 * std::cos(0.7 * k), 1.0};
-          s.floes.place.push_back(floe_at(p, v, n, k == 7, {0.6 * std::cos(k), 0.4 * std::sin(k), 1.5}));
-        }
     return s;
   };
   World skipping(layers()), checking(layers());
