@@ -16,6 +16,16 @@ namespace {
 // than touch-candidates
 constexpr double skin_fraction = 0.1;
 
+// the velocities(i, v, w) the force and loss passes take, read from two arrays
+struct StoredVelocities {
+  const Vec3* v;
+  const Vec3* w;
+  [[gnu::always_inline]] void operator()(std::size_t i, Vec3& vi, Vec3& wi) const {
+    vi = v[i];
+    wi = w[i];
+  }
+};
+
 }  // namespace
 
 ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const MassModel& mass,
@@ -35,7 +45,8 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   motion_reported_ = false;
   if (neighbours_.rebuilds() != separation_list_) {
     separation_.assign(neighbours_.listed_count(), Vec3::Zero());
-    clear_until_.assign(neighbours_.listed_count(), -std::numeric_limits<double>::infinity());
+    // (disks only: spheres touch along their centre line, at no cost worth skipping)
+    if (shape_.r1 > 0.0) clear_until_.assign(neighbours_.listed_count(), -std::numeric_limits<double>::infinity());
     motion_ = 0.0;
     separation_list_ = neighbours_.rebuilds();
   }
@@ -121,11 +132,10 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   const std::size_t end = candidates.size();
   // spheres (r1 = 0) touch along their centre line: no axes, no closest-point search
   const bool spheres = !(shape_.r1 > 0.0);
-  // core disks this far apart press nowhere: past reach no single point, and past the face
-  // window (half of r2 beyond reach) no face point (floe_floe_contact's first test), with a
-  // margin far above the bounds' round-off
-  const double reach = 2.0 * shape_.r2;
-  const double apart_distance = reach + 0.5 * shape_.r2 + 1e-9 * (shape_.r1 + reach);
+  // core disks this far apart press nowhere (floe_floe_contact's first test), with a margin
+  // far above the bounds' round-off
+  const double apart_distance =
+      pressing_distance(shape_.r2, shape_.r2) + 1e-9 * (shape_.r1 + 2.0 * shape_.r2);
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -400,9 +410,7 @@ void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velo
 
 void ContactStage::evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
                                    const std::vector<Vec3>& angular_velocity, double dt) {
-  const Vec3* v = velocity.data();
-  const Vec3* w = angular_velocity.data();
-  evaluate_blocks(floes, [v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+  evaluate_blocks(floes, StoredVelocities{velocity.data(), angular_velocity.data()}, dt);
 }
 
 template <class Velocities>
@@ -431,9 +439,7 @@ void ContactStage::evaluate_blocks(const FloeArrays& floes, const Velocities& ve
 ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate(const FloeArrays& floes,
                                                                   const std::vector<Vec3>& velocity,
                                                                   const std::vector<Vec3>& angular_velocity, double dt) {
-  const Vec3* v = velocity.data();
-  const Vec3* w = angular_velocity.data();
-  return find_and_evaluate_blocks(floes, [v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+  return find_and_evaluate_blocks(floes, StoredVelocities{velocity.data(), angular_velocity.data()}, dt);
 }
 
 ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate(const FloeArrays& floes,
@@ -550,9 +556,7 @@ void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
 }
 
 ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
-  const Vec3* v = floes.velocity.data();
-  const Vec3* w = floes.angular_velocity.data();
-  return damping_loss_at([v, w](std::size_t i, Vec3& vi, Vec3& wi) { vi = v[i]; wi = w[i]; }, dt);
+  return damping_loss_at(StoredVelocities{floes.velocity.data(), floes.angular_velocity.data()}, dt);
 }
 
 ContactStage::DampingLoss ContactStage::damping_loss(const VelocityPredictor& kicked, double dt) const {

@@ -369,7 +369,7 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     g.single = {a.centre + (0.5 * dn) * centre_line, centre_line, reach - lower_bound};
     g.normal = centre_line;
   };
-  if (gap >= reach + 0.5 * std::max(r2a, r2b)) {
+  if (gap >= pressing_distance(r2a, r2b)) {
     g.share = g.share_theta = g.share_lambda = 1.0;
     apart(gap);
     return g;

@@ -7,6 +7,7 @@
 // neither rocks nor creeps, blended with the single point as they turn or slide apart.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -87,6 +88,11 @@ struct ContactGeometry {
 // closest points were computed. A pair proven apart that way is not touching, as it would
 // have been without: the direction changes what the call costs, never what it says about a
 // touching pair.
+// the core disks' distance past which no point of two floes with rim radii r2a and r2b
+// presses: past reach (r2a + r2b) no single point, and past the face window (half of the
+// larger r2 beyond reach) no face point
+inline double pressing_distance(double r2a, double r2b) { return (r2a + r2b) + 0.5 * std::max(r2a, r2b); }
+
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos, Vec3* separation = nullptr);
 
