@@ -85,24 +85,6 @@ double ContactLaw::viscosity(double m_eff) const {
   return 2.0 * damping_ratio * std::sqrt(stiffness_n * m_eff);
 }
 
-NormalForce normal_point_force(const ContactLaw& law, double weight, double overlap, double un,
-                               double viscosity, double dt, bool new_contact) {
-  NormalForce out;
-  if (overlap <= 0.0) return out;
-  const double elastic = weight * law.stiffness_n * overlap;
-  double damping = -weight * viscosity * un;
-  if (new_contact && un < 0.0) {
-    // the force of this step stands for [t - dt/2, t + dt/2]; the contact began delta/|u_n|
-    // ago, perhaps before t - dt/2 where the last step gave no force: weight by the time in
-    // contact over dt (between 1/2 and 3/2), which makes the damping impulse right
-    damping *= (overlap / (-un) + 0.5 * dt) / dt;
-  }
-  out.force = std::max(0.0, elastic + damping);
-  out.damping = out.force - elastic;
-  out.elastic_energy = 0.5 * elastic * overlap;
-  return out;
-}
-
 TangentialForce tangential_spring_force(const ContactLaw& law, const Vec3& n, double normal_force,
                                         const Vec3& step_velocity, double dt, double part,
                                         Vec3& tangential) {

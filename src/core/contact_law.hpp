@@ -2,6 +2,7 @@
 // tangential spring capped at Coulomb's limit, and the restitution calibration.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "core/vec.hpp"
@@ -41,8 +42,24 @@ struct NormalForce {
   double damping = 0.0;         // N, part of force beyond the spring (may be < 0 when clamped)
   double elastic_energy = 0.0;  // J in the spring
 };
-NormalForce normal_point_force(const ContactLaw& law, double weight, double overlap, double un,
-                               double viscosity, double dt, bool new_contact);
+inline NormalForce normal_point_force(const ContactLaw& law, double weight, double overlap, double un,
+                               double viscosity, double dt, bool new_contact) {
+  NormalForce out;
+  if (overlap <= 0.0) return out;
+  const double elastic = weight * law.stiffness_n * overlap;
+  double damping = -weight * viscosity * un;
+  if (new_contact && un < 0.0) {
+    // the force of this step stands for [t - dt/2, t + dt/2]; the contact began delta/|u_n|
+    // ago, perhaps before t - dt/2 where the last step gave no force: weight by the time in
+    // contact over dt (between 1/2 and 3/2), which makes the damping impulse right
+    damping *= (overlap / (-un) + 0.5 * dt) / dt;
+  }
+  out.force = std::max(0.0, elastic + damping);
+  out.damping = out.force - elastic;
+  out.elastic_energy = 0.5 * elastic * overlap;
+  return out;
+}
+
 
 // The tangential spring of a contact, pressed by normal_force along the unit normal n.
 // tangential: the stored spring force on b, carried from the previous step; it is turned into

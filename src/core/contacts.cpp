@@ -302,6 +302,47 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
     }
   };
 
+  // a side of the face manifold: its springs all push along its normal n, so that each
+  // point's normal speed is u0 + arm . (n x omega_rel), its force f n and moment
+  // arm x f n = (f arm) x n, summed as f and f arm and crossed with n once
+  auto press_side = [&](const FaceManifold::Side& s) {
+    const Vec3 n = s.normal;
+    const double u0 = w_rel.dot(n);
+    const Vec3 spin = n.cross(omega_rel);
+    double f_sum = 0.0, d_sum = 0.0;
+    Vec3 moment = Vec3::Zero(), damping_moment = Vec3::Zero();
+    for (int j = 0; j < s.count; ++j) {
+      const int bit = s.bit[j];
+      rec.touching |= std::uint64_t{1} << bit;
+      const Vec3 arm(s.x[j] - ca.x(), s.y[j] - ca.y(), s.z[j] - ca.z());
+      const double un = u0 + arm.dot(spin);
+      const bool fresh = !((was_touching >> bit) & 1u);
+      const double overlap = s.overlap[j];
+      const NormalForce f = normal_point_force(law_, s.weight[j], overlap, un, viscosity, dt, fresh);
+      f_sum += f.force;
+      moment += f.force * arm;
+      if (f.damping != 0.0) {
+        d_sum += f.damping;
+        damping_moment += f.damping * arm;
+      }
+      spread_points[spread_count++] = {arm, f.force};
+      r.elastic_energy += f.elastic_energy;
+      r.abs_power += std::abs(f.force * un);
+      if (overlap > r.max_overlap) {
+        r.max_overlap = overlap;
+        deepest_un = un;
+      }
+    }
+    const Vec3 fv = f_sum * n;
+    force += fv;
+    torque_a += moment.cross(n);
+    damping += d_sum * n;
+    damping_torque += damping_moment.cross(n);
+    normal_sum += fv;
+    pressure_moment += moment;
+    normal_total += f_sum;
+  };
+
   // the face manifold, weight 1 - s, and its energy at full weight
   double face_energy = 0.0;
   Vec3 couple_a = Vec3::Zero(), couple_b = Vec3::Zero();  // torque_on_a, torque_on_b parts
@@ -310,14 +351,10 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
     const FaceManifold m =
         c.barrier ? barrier_face_manifold(ca, ra, r1, r2, *barrier_x_, k_n, face_weight)
                   : floe_face_manifold(ca, ra, cb, floes.orientation[c.b].toRotationMatrix(), r1, r2, g, k_n, face_weight);
-    for (int j = 0; j < m.count; ++j) {
-      const FaceManifold::Entry& e = m.entry[j];
-      if (e.bit >= 0) {
-        press(e.at, e.vec, e.overlap, e.weight, e.bit);
-      } else {
-        force += e.vec;
-        torque_a += (e.at - ca).cross(e.vec);
-      }
+    for (int k = 0; k < m.sides; ++k) press_side(m.side[k]);
+    for (int j = 0; j < m.pulls; ++j) {
+      force += m.pull[j].force_on_b;
+      torque_a += (m.pull[j].at - ca).cross(m.pull[j].force_on_b);
     }
     face_energy = m.energy;
     couple_a = m.couple_a;

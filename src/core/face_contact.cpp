@@ -35,16 +35,13 @@ namespace {
 // points to the other's: faces within 30 degrees of vertical
 constexpr double beta_band = 0.5;
 
-// a face point within the window of the other floe's face
+// a face point within the window of the other floe's face: its place in the side's arrays and
+// its window
 struct FacePoint {
-  Vec3 x;          // on its core disk
-  Vec3 normal;     // unit, from a toward b
-  Vec3 outward;    // unit, across the other's axis away from it (where dchi != 0)
+  int i;           // its quadrature point
   double overlap;  // m, reach - height over the other's face plane
-  double w;        // quadrature weight
   double chi;      // window, (0, 1]
   double dchi;     // d chi / d(distance from the other's axis), 1/m
-  int bit;
 };
 
 }  // namespace
@@ -125,51 +122,56 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
     for (int i = 0; i < n; ++i) {
       const double rho2 = prho2[i];
       if (rho2 > outer2) continue;
-      const Vec3 x(px[i], py[i], pz[i]);
-      const double h = ph[i];
       double chi = 1.0, dchi = 0.0;
-      Vec3 outward = Vec3::Zero();
       if (rho2 > inner2) {
-        const double rho = std::sqrt(rho2);
-        const double t = (outer - rho) / window;
+        const double t = (outer - std::sqrt(rho2)) / window;
         if (t <= 0.0) continue;
         if (t < 1.0) {
           chi = t * t * (3.0 - 2.0 * t);
           dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
-          const Vec3 lateral = (x - other) - h * other_axis;
-          outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
         }
       }
-      FacePoint& p = pts[count++];
-      p.x = x;
-      p.w = q.weight[i];
-      p.bit = bit0 + i;
-      p.overlap = reach - side_sign * h;
-      // from a toward b: away from a's face for b's points, into b's face for a's
-      p.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
-      p.chi = chi;
-      p.dchi = dchi;
-      p.outward = outward;
-      if (side_sign * h <= 0.0) m.cores_intersect = true;
-      total += p.w * p.chi;
-      if (p.overlap > 0.0) pressed += p.w * p.chi * p.overlap * p.overlap;
+      const double h = side_sign * ph[i];
+      const double overlap = reach - h;
+      pts[count++] = {i, overlap, chi, dchi};
+      if (h <= 0.0) m.cores_intersect = true;
+      const double wchi = q.weight[i] * chi;
+      total += wchi;
+      if (overlap > 0.0) pressed += wchi * overlap * overlap;
     }
     if (!(total > 0.0)) return 0.0;
     const double energy = 0.5 * k_n * pressed / total;
     const double mean_sq = pressed / total;
-    const double weight = face_weight * share;
+    const double weight = face_weight * share / total;
+    // from a toward b: away from a's face for b's points, into b's face for a's; a spring acts
+    // in the middle of its overlap, r2 - delta/2 from its point toward the other floe
+    FaceManifold::Side& s = m.side[m.sides++];
+    s.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
+    const Vec3 toward = of_b ? Vec3(-s.normal) : s.normal;
     for (int j = 0; j < count; ++j) {
       const FacePoint& p = pts[j];
+      const int i = p.i;
+      const double wchi = q.weight[i] * p.chi;
       if (p.overlap > 0.0) {
-        const Vec3 at = of_b ? Vec3(p.x - (r2 - 0.5 * p.overlap) * p.normal) : Vec3(p.x + (r2 - 0.5 * p.overlap) * p.normal);
-        m.entry[m.count++] = {at, p.normal, p.overlap, weight * p.w * p.chi / total, p.bit};
+        const double lift = r2 - 0.5 * p.overlap;
+        const int k = s.count++;
+        s.x[k] = px[i] + lift * toward.x();
+        s.y[k] = py[i] + lift * toward.y();
+        s.z[k] = pz[i] + lift * toward.z();
+        s.overlap[k] = p.overlap;
+        s.weight[k] = weight * wchi;
+        s.bit[k] = bit0 + i;
       }
       if (p.dchi != 0.0) {
         // the change of the point's share as it crosses the window: minus dU/drho outward
         // on the point's floe; the force on b is that for b's points
+        const Vec3 x(px[i], py[i], pz[i]);
+        const Vec3 lateral = (x - other) - ph[i] * other_axis;
+        const double rho = std::sqrt(prho2[i]);
+        const Vec3 outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
         const double sq = p.overlap > 0.0 ? p.overlap * p.overlap : 0.0;
-        const double mag = weight * 0.5 * k_n * p.w * (sq - mean_sq) * p.dchi / total;
-        m.entry[m.count++] = {p.x, (of_b ? -mag : mag) * p.outward, 0.0, 0.0, -1};
+        const double mag = weight * 0.5 * k_n * q.weight[i] * (sq - mean_sq) * p.dchi;
+        m.pull[m.pulls++] = {x, (of_b ? -mag : mag) * outward};
       }
     }
     return energy;
@@ -197,13 +199,20 @@ FaceManifold barrier_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, do
   FaceManifold m;
   const FaceQuadrature& q = face_quadrature();
   const Vec3 a1 = r1 * ra.col(0), a2 = r1 * ra.col(1);
-  const Vec3 ex = Vec3::UnitX();
+  FaceManifold::Side& s = m.side[m.sides++];
+  s.normal = Vec3::UnitX();
   for (int i = 0; i < FaceQuadrature::count; ++i) {
     const Vec3 x = ca + q.x[i] * a1 + q.y[i] * a2;
     const double overlap = r2 - (plane_x - x.x());
     if (overlap <= 0.0) continue;
     m.energy += q.weight[i] * 0.5 * k_n * overlap * overlap;
-    m.entry[m.count++] = {x + (r2 - 0.5 * overlap) * ex, ex, overlap, face_weight * q.weight[i], i};
+    const int k = s.count++;
+    s.x[k] = x.x() + (r2 - 0.5 * overlap);
+    s.y[k] = x.y();
+    s.z[k] = x.z();
+    s.overlap[k] = overlap;
+    s.weight[k] = face_weight * q.weight[i];
+    s.bit[k] = i;
   }
   return m;
 }

@@ -43,18 +43,29 @@ const FaceQuadrature& face_quadrature();
 inline constexpr int face_bit_b = FaceQuadrature::count;
 inline constexpr int single_point_bit = 2 * FaceQuadrature::count;
 
-// The manifold of one contact as the forces stage applies it: its springs (pressed through the
-// contact law, each with its dashpot) and the window's pulls, in order, and its energy.
+// The manifold of one contact as the forces stage applies it: the springs of each side (pressed
+// through the contact law, each with its dashpot), the window's pulls, and its energy. All the
+// springs of a side push along one normal (the lower face's), so the forces stage sums a side's
+// point forces as scalars and their moments as one vector, and crosses them with the normal
+// once.
 struct FaceManifold {
-  struct Entry {
-    Vec3 at;         // m, where it acts (on a, and against it on b)
-    Vec3 vec;        // a spring's unit normal from a toward b; a pull's force on b, N
-    double overlap;  // m (springs)
-    double weight;   // the spring's share of k and of the dashpot, the face's weight included
-    int bit;         // the spring's contact-history bit; -1 for a pull
+  static constexpr int most = FaceQuadrature::count;
+  struct Side {
+    Vec3 normal = Vec3::UnitZ();  // unit, from a toward b
+    int count = 0;                // springs: the first `count` of each array are set
+    std::array<double, most> x, y, z;  // m, where each acts (on a, and against it on b)
+    std::array<double, most> overlap;  // m, > 0
+    std::array<double, most> weight;   // its share of k and of the dashpot, the face's weight included
+    std::array<int, most> bit;         // its contact-history bit
   };
-  int count = 0;
-  std::array<Entry, 4 * FaceQuadrature::count> entry;  // the first `count` are set
+  struct Pull {
+    Vec3 at;          // m, where it acts
+    Vec3 force_on_b;  // N (a gets minus it)
+  };
+  int sides = 0;  // the first `sides` are set
+  std::array<Side, 2> side;
+  int pulls = 0;
+  std::array<Pull, 2 * FaceQuadrature::count> pull;
   double energy = 0.0;  // J, U_face at full weight
   // N m, the couples of the hand-over between the floes' points, as ContactStage sums
   // torques: a gets minus couple_a, b gets couple_b
