@@ -41,13 +41,14 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
 
 std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
-  motion_ += motion_reported_ ? 2.0 * step_motion_ : std::numeric_limits<double>::infinity();
-  motion_reported_ = false;
   if (neighbours_.rebuilds() != separation_list_) {
     separation_.assign(neighbours_.listed_count(), Vec3::Zero());
     // (disks only: spheres touch along their centre line, at no cost worth skipping)
-    if (shape_.r1 > 0.0) clear_until_.assign(neighbours_.listed_count(), -std::numeric_limits<double>::infinity());
-    motion_ = 0.0;
+    if (shape_.r1 > 0.0) {
+      apart_.assign(neighbours_.listed_count(), ApartPair{});
+      rebuild_orientation_.resize(floes.size());
+      for (std::size_t i = 0; i < floes.size(); ++i) rebuild_orientation_[i] = floes.orientation[i].coeffs().cast<float>();
+    }
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
@@ -136,6 +137,17 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   // far above the bounds' round-off
   const double apart_distance =
       pressing_distance(shape_.r2, shape_.r2) + 1e-9 * (shape_.r1 + 2.0 * shape_.r2);
+  // what the floats of an ApartPair may be off by (D's and the spare's rounding, each under
+  // 1e-7 of a metre for pairs within a few metres), and the round-off of the quaternions'
+  // differences: far above all of them
+  const double apart_margin = 1e-6 * (shape_.r1 + shape_.r2);
+  // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
+  auto turned_since_rebuild = [&](std::uint32_t i) {
+    const Eigen::Vector4d q = floes.orientation[i].coeffs();
+    const Eigen::Vector4d q0 = rebuild_orientation_[i].cast<double>();
+    const Eigen::Vector4d d = q.dot(q0) < 0.0 ? Eigen::Vector4d(q + q0) : Eigen::Vector4d(q - q0);
+    return 2.0 * shape_.r1 * d.norm();
+  };
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -144,20 +156,29 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
       return;
     }
-    double& clear_until = clear_until_[p.listed];
-    if (motion_ < clear_until) {
-      ++skipped;
-      return;
+    ApartPair& apart = apart_[p.listed];
+    const Vec3 ca = floes.position[p.a];
+    const Vec3 cb = shifted_in_y(floes.position[p.b], p.shift_y);
+    const Vec3 offset = cb - ca;
+    if (apart.spare > 0.0f) {
+      const double moved = (offset - Vec3(apart.dx, apart.dy, apart.dz)).norm();
+      if (moved + turned_since_rebuild(p.a) + turned_since_rebuild(p.b) + apart.turned < apart.spare) {
+        ++skipped;
+        return;
+      }
     }
-    const CoreDisk da{floes.position[p.a], floe_axis(floes.orientation[p.a]), shape_.r1};
-    const CoreDisk db{shifted_in_y(floes.position[p.b], p.shift_y), floe_axis(floes.orientation[p.b]), shape_.r1};
+    const CoreDisk da{ca, floe_axis(floes.orientation[p.a]), shape_.r1};
+    const CoreDisk db{cb, floe_axis(floes.orientation[p.b]), shape_.r1};
     const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
     if (g.touching) {
       out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
-    } else {
+    } else if (skip_apart_) {
       // (g.distance: the core disks' distance or a lower bound on it; 0 where not computed)
-      const double spare = g.distance - apart_distance;
-      if (spare > 0.0 && skip_apart_) clear_until = motion_ + spare;
+      const double spare = g.distance - apart_distance - apart_margin;
+      if (spare > 0.0) {
+        apart = {static_cast<float>(offset.x()), static_cast<float>(offset.y()), static_cast<float>(offset.z()),
+                 static_cast<float>(spare), static_cast<float>(turned_since_rebuild(p.a) + turned_since_rebuild(p.b) + apart_margin)};
+      }
     }
   };
   if (!barrier_x_) {

@@ -92,21 +92,15 @@ class ContactStage {
                                         const std::vector<Vec3>& angular_velocity, double dt);
   FindEvaluateSeconds find_and_evaluate(const FloeArrays& floes, const VelocityPredictor& predicted, double dt);
   // every candidate pair through the narrow phase, none skipped for being proven apart
-  // before (clear_until_): the same bits either way; for tests, which compare the two
+  // before (apart_): the same bits either way; for tests, which compare the two
   void check_every_pair() {
     skip_apart_ = false;
-    clear_until_.assign(clear_until_.size(), -std::numeric_limits<double>::infinity());
+    apart_.assign(apart_.size(), ApartPair{});
   }
   // candidate pairs skipped so far for being proven apart at an earlier step
   std::uint64_t pairs_skipped() const;
   // every floe has moved at most `bound` (m) since the last find (NeighbourList::moved)
-  // and turned by at most `turn` (rad; +inf: unknown), which with the move bounds how far any
-  // point of a core disk went
-  void floes_moved(double bound, double turn = std::numeric_limits<double>::infinity()) {
-    neighbours_.moved(bound);
-    step_motion_ = bound + shape_.r1 * turn;
-    motion_reported_ = true;
-  }
+  void floes_moved(double bound) { neighbours_.moved(bound); }
 
   // Energy (J) the dashpot forces of this step take from the floes in the two half kicks they
   // act through: the one that closed this step (now) and the one that opens the next (later).
@@ -219,16 +213,26 @@ class ContactStage {
   std::vector<Vec3> separation_;
   std::uint64_t separation_list_ = ~std::uint64_t{0};  // the list's rebuild it belongs to
   // Pairs proven apart with room to spare skip their narrow phase until the floes may have
-  // closed that room. motion_: twice the sum, since the list's rebuild, of how far any point
-  // of a core disk may have moved each step (each of the pair's two disks; +inf when a step
-  // was not reported). A pair found apart with its core disks at least d apart (a lower
-  // bound) cannot press while they are farther than reach plus the face window; it is skipped
-  // while motion_ < clear_until_[listed] = motion_ then + d - that. It only saves work: a
-  // skipped pair is one the narrow phase would find apart or (a face candidate) pressing at
-  // no point, whose forces are zero.
-  std::vector<double> clear_until_;
-  double motion_ = 0.0, step_motion_ = 0.0;
-  bool motion_reported_ = false;
+  // closed that room. A pair found apart with its core disks at least d apart (a lower bound)
+  // cannot press while they are farther than reach plus the face window: it has `spare`, d
+  // less that. Since then b's centre has moved by |D - D_then| from a's (D = c_b - c_a) and
+  // each disk's points by at most r1 ||R - R_then|| about its centre, so the disks are still
+  // at least d - |D - D_then| - r1 (||R_a - R_a,then|| + ||R_b - R_b,then||) apart, and the pair
+  // is skipped while that leaves room. ||R - R_then|| <= 2 |q - q_then| for unit quaternions
+  // of either sign, which is at most |q - q_0| + |q_0 - q_then| for any four numbers q_0: each
+  // floe's orientation at the list's rebuild in floats (rebuild_orientation_), taken with the
+  // sign nearer q. A floe pitching with the wave turns
+  // little, and neighbours ride it together, so a pair stays skipped for many steps where a
+  // bound from the fastest floe's motion gave it one or two. It only saves work: a skipped pair
+  // is one the narrow phase would find apart or (a face candidate) pressing at no point, whose
+  // forces are zero. Per listed pair; cleared when the list is rebuilt.
+  struct ApartPair {
+    float dx = 0.0f, dy = 0.0f, dz = 0.0f;  // m, D then
+    float spare = 0.0f;   // m, less a margin for the floats' rounding (0: not proven apart)
+    float turned = 0.0f;  // m, r1 (||R_a,then - R_a,0|| + the same of b), plus that margin
+  };
+  std::vector<ApartPair> apart_;
+  std::vector<Eigen::Vector4f> rebuild_orientation_;
   bool skip_apart_ = true;                          // check_every_pair()
   std::vector<Padded<std::uint64_t>> skipped_;      // per block: pairs_skipped()
   ContactStepStats stats_;

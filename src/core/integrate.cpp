@@ -186,9 +186,6 @@ Drift advance_positions(Vec3* position, const Vec3* velocity, std::size_t n, dou
 
 }  // namespace
 
-// drift without the turn's bound
-static Drift drift_floes(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
-
 Quat cayley_step(const Vec3& body_rotation) {
   // q(n+1) = q(n) (1 + a)/(1 - a) with a = rotation/4 as a pure quaternion
   Quat c = cayley_unscaled(body_rotation);
@@ -331,31 +328,7 @@ bool kick_twice(FloeArrays& floes, const MassModel& mass, double h) {
   return bits == 0;
 }
 
-namespace {
-// the largest |component| of the n three-vectors, over their numbers in packed pairs
-double largest_component(const Vec3* a, std::size_t n) {
-  const double* x = a->data();
-  const std::size_t m = 3 * n;
-  Lanes largest = Lanes::Zero();
-  std::size_t j = 0;
-  for (; j + 2 <= m; j += 2) largest = largest.max(Lanes::Map(x + j).abs());
-  double most = largest.maxCoeff();
-  for (; j < m; ++j) most = std::max(most, std::abs(x[j]));
-  return most;
-}
-}  // namespace
-
-Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt, bool bound_turn) {
-  // every scheme turns a floe by at most |w| dt (the Cayley angle 4 atan(|w dt| / 4) and the
-  // free symmetric motion's, whose |w| is constant), |w| <= sqrt 3 max |component|
-  const double turn = bound_turn ? 1.75 * dt * largest_component(floes.angular_velocity.data(), floes.size())
-                                 : std::numeric_limits<double>::infinity();
-  Drift d = drift_floes(floes, mass, scheme, dt);
-  d.turn = turn;
-  return d;
-}
-
-static Drift drift_floes(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
+Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt) {
   const std::size_t n = floes.size();
   const std::uint8_t* fixed = floes.fixed.data();  // in locals, as in kick
   const Vec3* velocity = floes.velocity.data();

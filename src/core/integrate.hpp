@@ -95,15 +95,12 @@ bool kick_twice(FloeArrays& floes, const MassModel& mass, double h);
 // of any velocity component; +inf when a velocity is infinite (a NaN may go unseen: a pair
 // with a NaN position is out of reach whatever the neighbour list does).
 // positions_finite: every position it wrote is finite (false when one is not).
-// turn (with bound_turn): at least the largest angle any floe turned (rad), 1.75 times the
-// largest |dt w| of any angular velocity component; +inf without bound_turn.
 struct Drift {
   double bound = 0.0;
   bool positions_finite = true;
-  double turn = std::numeric_limits<double>::infinity();
 };
 // x += dt v and the orientation advanced over dt with the half-step angular velocity
-Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt, bool bound_turn = false);
+Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, double dt);
 
 // 1/sqrt(n2), the factor that makes a quaternion of squared norm n2 a unit one. A turn of
 // w dt from a unit quaternion gives n2 - 1 of about (w dt)²/8, a few 1e-7 in a pile, and there

@@ -428,6 +428,13 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   // Out of the faces' reach, the single point presses nowhere either when the pair is apart
   // along the centre line or along either axis (on a's axis b's disk spans r1b sin(theta)
   // either side of its centre's height, a's none): a third of the pairs left in a pile
+  if (g.share == 0.0 && !face) {
+    // the faces alone, out of reach: not touching, and apart by at least the same bound
+    // (which the contact stage's skip of pairs proven apart reads)
+    const double along_a = std::abs(ha) - b.r1 * sin_theta;
+    const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
+    g.distance = std::max(gap, std::max(along_a, along_b));
+  }
   if (g.share > 0.0 && !face) {
     const double along_a = std::abs(ha) - b.r1 * sin_theta;
     const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;

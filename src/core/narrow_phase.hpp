@@ -65,7 +65,7 @@ struct ContactGeometry {
   // the single closest-point contact, where share > 0 (its weight is the share)
   ContactPoint single{Vec3::Zero(), Vec3::UnitX(), 0.0};
   double distance = 0.0;  // between the core disks, where share > 0 (else 0); for a pair
-                          // found apart without its closest points, a lower bound past reach
+                          // found apart without its closest points, a lower bound on it
   Vec3 normal = Vec3::UnitX();  // from a toward b: the single point's, or the mean axis
   // faces: b lies on the +axis side of a (side_a = +1) or the other (-1); a of b (side_b)
   double side_a = 1.0, side_b = 1.0;

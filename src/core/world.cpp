@@ -214,10 +214,9 @@ void World::integrate_positions() {
   const auto t0 = Clock::now();
   // (already made with the last step's second, when that step ran on)
   if (!velocities_ahead_) kick(floes_, mass_, scene_.run.rotation, 0.5 * dt_.chosen);
-  // (the turn's bound is for the contacts between disks: spheres touch along their centre line)
-  const Drift d = drift(floes_, mass_, scene_.run.rotation, dt_.chosen, contacts_ && shape_.r1 > 0.0);
+  const Drift d = drift(floes_, mass_, scene_.run.rotation, dt_.chosen);
   positions_finite_ = d.positions_finite;
-  if (contacts_) contacts_->floes_moved(d.bound, d.turn);
+  if (contacts_) contacts_->floes_moved(d.bound);
   times_.integrate += seconds_since(t0);
 }
 

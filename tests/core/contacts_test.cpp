@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <numbers>
+#include <optional>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -317,7 +319,7 @@ TEST(ContactVelocities, EachContactPredictsItsFloesAsTheWholeArrayPassDoes) {
 
 TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
   // A candidate pair found apart with room to spare skips the narrow phase until the floes
-  // may have closed that room (the drift's bounds on how far any floe moved and turned). Two
+  // may have closed that room (their relative move and their turns since). Two
   // layers of tilted, spinning disks with gaps of a tenth of a diameter, thrown at one another
   // under gravity, a barrier through the last column: at every step the same bits as with
   // every pair checked, while many pairs were skipped and many pressed
@@ -349,6 +351,46 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
   EXPECT_EQ(checking.contact_stage()->pairs_skipped(), 0u);
   EXPECT_GT(skipping.contact_stage()->pairs_skipped(), 5000u);
   EXPECT_GT(pressed, 1000u);
+}
+
+TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoom) {
+  // Disk b lies flat over a, their faces overlapping in projection and their core disks
+  // 0.2095 m apart: past the pressing distance (reach 0.167 m plus the face window, 0.20875 m)
+  // by 0.75 mm, which is the pair's room. Moving both floes together leaves the room as it
+  // was: the pair is skipped. Then lowering b by 44 mm (its points then 1.5 mm into reach), or
+  // tilting it by 0.13 rad about its centre (its rim over a then dips 54 mm), closes the room
+  // and more: the pair is checked and found pressing, though the first leaves the floes' turns
+  // and the second their relative position as they were. (Every move stays within the
+  // neighbour list's skin, so that the list is not rebuilt, which would forget the proof.)
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  const MassModel mass{shape.mass, shape.mass, shape.inertia};
+  const double face_cos = std::cos(8.0 * std::numbers::pi / 180.0);
+  const std::vector<Vec3> rest(2, Vec3::Zero());
+  for (int closing = 0; closing < 2; ++closing) {
+    FloeArrays f;
+    f.push_back(0, Vec3(5.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+    f.push_back(1, Vec3(5.6, 5.0, 0.2095), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+    ContactStage stage(law, shape, mass, 20.0, std::nullopt, face_cos);
+    auto contacts = [&] {
+      stage.find_contacts(f);
+      stage.apply_forces(f, rest, rest, 1e-3);
+      return stage.stats().contacts;
+    };
+    ASSERT_EQ(contacts(), 0u);
+    ASSERT_EQ(stage.pairs_skipped(), 0u);
+    for (Vec3& x : f.position) x += Vec3(0.0, 0.0, 0.01);  // together
+    EXPECT_EQ(contacts(), 0u);
+    EXPECT_EQ(stage.pairs_skipped(), 1u) << "the pair's room is the same after a common move";
+    if (closing == 0) {
+      f.position[1].z() -= 0.044;
+    } else {
+      f.orientation[1] = Quat(Eigen::AngleAxisd(-0.13, Vec3::UnitY()));  // its rim over a down
+    }
+    EXPECT_EQ(contacts(), 1u) << (closing == 0 ? "b lowered" : "b tilted");
+    EXPECT_EQ(stage.pairs_skipped(), 1u);
+  }
 }
 
 TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
