@@ -35,13 +35,10 @@ namespace {
 // points to the other's: faces within 30 degrees of vertical
 constexpr double beta_band = 0.5;
 
-// a face point within the window of the other floe's face: its place in the side's arrays and
-// its window
+// a face point in the band of the other floe's window
 struct FacePoint {
-  int i;           // its quadrature point
-  double overlap;  // m, reach - height over the other's face plane
-  double chi;      // window, (0, 1]
-  double dchi;     // d chi / d(distance from the other's axis), 1/m
+  int i;        // its quadrature point
+  double dchi;  // d chi / d(distance from the other's axis), 1/m
 };
 
 }  // namespace
@@ -117,62 +114,64 @@ FaceManifold floe_face_manifold(const Vec3& ca, const Eigen::Matrix3d& ra, const
       Eigen::Map<Pair>(ph.data() + i) = h;
       Eigen::Map<Pair>(prho2.data() + i) = rho2;
     }
-    int count = 0;
+    // each point within the window: a spring where it presses (placed in the middle of its
+    // overlap, r2 - delta/2 from the point toward the other floe, and weighted by w chi for
+    // now), a pull where the window is partial (kept for after the sums)
+    FaceManifold::Side& s = m.side[m.sides];
+    // from a toward b: away from a's face for b's points, into b's face for a's
+    s.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
+    s.count = 0;
+    const Vec3 toward = of_b ? Vec3(-s.normal) : s.normal;
+    int band = 0;
     double total = 0.0, pressed = 0.0;
     for (int i = 0; i < n; ++i) {
       const double rho2 = prho2[i];
       if (rho2 > outer2) continue;
-      double chi = 1.0, dchi = 0.0;
+      double chi = 1.0;
       if (rho2 > inner2) {
         const double t = (outer - std::sqrt(rho2)) / window;
         if (t <= 0.0) continue;
         if (t < 1.0) {
           chi = t * t * (3.0 - 2.0 * t);
-          dchi = -6.0 * t * (1.0 - t) / window;  // dchi/drho
+          pts[band++] = {i, -6.0 * t * (1.0 - t) / window};  // dchi/drho
         }
       }
       const double h = side_sign * ph[i];
       const double overlap = reach - h;
-      pts[count++] = {i, overlap, chi, dchi};
       if (h <= 0.0) m.cores_intersect = true;
       const double wchi = q.weight[i] * chi;
       total += wchi;
-      if (overlap > 0.0) pressed += wchi * overlap * overlap;
-    }
-    if (!(total > 0.0)) return 0.0;
-    const double energy = 0.5 * k_n * pressed / total;
-    const double mean_sq = pressed / total;
-    const double weight = face_weight * share / total;
-    // from a toward b: away from a's face for b's points, into b's face for a's; a spring acts
-    // in the middle of its overlap, r2 - delta/2 from its point toward the other floe
-    FaceManifold::Side& s = m.side[m.sides++];
-    s.normal = of_b ? Vec3(side_sign * other_axis) : Vec3(-side_sign * other_axis);
-    const Vec3 toward = of_b ? Vec3(-s.normal) : s.normal;
-    for (int j = 0; j < count; ++j) {
-      const FacePoint& p = pts[j];
-      const int i = p.i;
-      const double wchi = q.weight[i] * p.chi;
-      if (p.overlap > 0.0) {
-        const double lift = r2 - 0.5 * p.overlap;
+      if (overlap > 0.0) {
+        pressed += wchi * overlap * overlap;
+        const double lift = r2 - 0.5 * overlap;
         const int k = s.count++;
         s.x[k] = px[i] + lift * toward.x();
         s.y[k] = py[i] + lift * toward.y();
         s.z[k] = pz[i] + lift * toward.z();
-        s.overlap[k] = p.overlap;
-        s.weight[k] = weight * wchi;
+        s.overlap[k] = overlap;
+        s.weight[k] = wchi;
         s.bit[k] = bit0 + i;
       }
-      if (p.dchi != 0.0) {
-        // the change of the point's share as it crosses the window: minus dU/drho outward
-        // on the point's floe; the force on b is that for b's points
-        const Vec3 x(px[i], py[i], pz[i]);
-        const Vec3 lateral = (x - other) - ph[i] * other_axis;
-        const double rho = std::sqrt(prho2[i]);
-        const Vec3 outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
-        const double sq = p.overlap > 0.0 ? p.overlap * p.overlap : 0.0;
-        const double mag = weight * 0.5 * k_n * q.weight[i] * (sq - mean_sq) * p.dchi;
-        m.pull[m.pulls++] = {x, (of_b ? -mag : mag) * outward};
-      }
+    }
+    if (!(total > 0.0)) return 0.0;
+    ++m.sides;
+    const double energy = 0.5 * k_n * pressed / total;
+    const double mean_sq = pressed / total;
+    const double weight = face_weight * share / total;
+    for (int k = 0; k < s.count; ++k) s.weight[k] *= weight;
+    for (int j = 0; j < band; ++j) {
+      // the change of the point's share as it crosses the window: minus dU/drho outward on
+      // the point's floe; the force on b is that for b's points
+      const FacePoint& p = pts[j];
+      const int i = p.i;
+      const Vec3 x(px[i], py[i], pz[i]);
+      const Vec3 lateral = (x - other) - ph[i] * other_axis;
+      const double rho = std::sqrt(prho2[i]);
+      const Vec3 outward = rho > 0.0 ? Vec3(lateral / rho) : Vec3::Zero();
+      const double overlap = reach - side_sign * ph[i];
+      const double sq = overlap > 0.0 ? overlap * overlap : 0.0;
+      const double mag = weight * 0.5 * k_n * q.weight[i] * (sq - mean_sq) * p.dchi;
+      m.pull[m.pulls++] = {x, (of_b ? -mag : mag) * outward};
     }
     return energy;
   };
