@@ -352,12 +352,9 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   const double reach = r2a + r2b;
   const Vec3 delta = b.centre - a.centre;
   // The disks' extents along the centre line bound their distance from below (convex sets).
-  // Past reach no single point presses, and past reach plus the face window (half of r2
-  // beyond a rim, core/face_contact.hpp) no face point either: a point that presses is within
-  // reach of the other face's plane and within the window of its axis, so it is nearer than
-  // that to the other core, and so is every point of the core between it and the centre when
-  // it has passed the plane. Most pairs the neighbour list holds are of this kind, and need
-  // no more.
+  // Past reach no single point presses, and past pressing_distance (reach and the face
+  // window, half of r2 beyond a rim, core/face_contact.hpp, as the sides of a right angle) no
+  // face point either. Most pairs the neighbour list holds are of this kind, and need no more.
   const double dn = delta.norm();
   const Vec3 centre_line = dn > 0.0 ? Vec3(delta / dn) : Vec3::Zero();
   const double gap = dn > 0.0 ? dn - a.r1 * centre_line.cross(a.axis).norm() - b.r1 * centre_line.cross(b.axis).norm()

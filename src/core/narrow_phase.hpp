@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "core/vec.hpp"
@@ -89,9 +90,16 @@ struct ContactGeometry {
 // have been without: the direction changes what the call costs, never what it says about a
 // touching pair.
 // the core disks' distance past which no point of two floes with rim radii r2a and r2b
-// presses: past reach (r2a + r2b) no single point, and past the face window (half of the
-// larger r2 beyond reach) no face point
-inline double pressing_distance(double r2a, double r2b) { return (r2a + r2b) + 0.5 * std::max(r2a, r2b); }
+// presses: past reach (r2a + r2b) no single point, and past sqrt(reach^2 + w^2), w the face
+// window (half of the larger r2), no face point. A face point presses where it lies within
+// reach of the other face's plane, or past it (then by less than r1 sin(theta), as its own
+// centre is on the near side: within r2 under the face angle's cap asin(r2 / r1)), and within
+// w of the other core's rim; so it is nearer than that to the other core, and it is a point
+// of its own core.
+inline double pressing_distance(double r2a, double r2b) {
+  const double reach = r2a + r2b, window = 0.5 * std::max(r2a, r2b);
+  return std::sqrt(reach * reach + window * window);
+}
 
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos, Vec3* separation = nullptr);

@@ -475,6 +475,45 @@ TEST(NarrowPhaseFloeFloe, StackedWithoutFaceOverlapIsOnePoint) {
   expect_vec_near(g.single.normal, Vec3(0.05, 0, 0.1).normalized(), 1e-9);
 }
 
+TEST(NarrowPhaseFloeFloe, NoFacePointPressesPastThePressingDistance) {
+  // pressing_distance bounds the core disks' distance of every pair with a face point that
+  // presses in the manifold's own terms (within reach of the other face's plane or past it,
+  // within the window of half of r2 beyond the other core's rim), and nearly reaches it. Pairs
+  // within the face angle (capped at asin(r2 / r1), as scenes have it), b's rim over a's window
+  // band at heights about reach: the deepest such point's distance is below the bound, and the
+  // largest distance seen is within 2% of it
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const FaceQuadrature& q = face_quadrature();
+  const double r1 = 0.4165, r2 = 0.0835, reach = 2.0 * r2, window = 0.5 * r2;
+  const double face_angle = std::min(8.0 * std::numbers::pi / 180.0, std::asin(r2 / r1));
+  const double bound = pressing_distance(r2, r2);
+  int pressing = 0;
+  double largest = 0.0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const CoreDisk a{Vec3::Zero(), Vec3::UnitZ(), r1};
+    const double tilt = face_angle * u(rng);
+    const Vec3 axis = Eigen::AngleAxisd(tilt, Vec3(std::cos(7.0 * u(rng)), std::sin(7.0 * u(rng)), 0.0)) * Vec3::UnitZ();
+    // b's centre laterally past a's rim, so that its nearest points lie in the band
+    const double along = 2.0 * r1 + window * (2.0 * u(rng) - 1.0), height = reach * (0.8 + 0.5 * u(rng));
+    const CoreDisk b{Vec3(along, 0.0, height), axis, r1};
+    Vec3 e1 = b.axis.unitOrthogonal(), e2 = b.axis.cross(e1);
+    bool presses = false;
+    for (int i = 0; i < FaceQuadrature::count && !presses; ++i) {
+      const Vec3 p = b.centre + r1 * (q.x[i] * e1 + q.y[i] * e2);
+      const double rho = std::hypot(p.x(), p.y());
+      presses = p.z() < reach && rho < r1 + window;
+    }
+    if (!presses) continue;
+    ++pressing;
+    const double d = disk_disk_closest(a, b).distance;
+    EXPECT_LT(d, bound) << trial;
+    largest = std::max(largest, d);
+  }
+  EXPECT_GT(pressing, 1000);
+  EXPECT_GT(largest, 0.98 * bound);
+}
+
 TEST(NarrowPhaseFloeFloe, RandomPairsAreConsistent) {
   // every pair the narrow phase passes over is out of reach: its single point, and every face
   // point of either floe (brute force)
