@@ -325,10 +325,12 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
     return pair(under, low);
 
   const Vec3 delta = b.centre - a.centre;
-  const Rim rim_a = make_rim(a, delta), rim_b = make_rim(b, -delta);
+  const Rim rim_a = make_rim(a, delta);
   RimPoint near;
   if (rim_downhill(rim_a, b, near) && proven_closest(a, b, near.p, near.q))
     return pair(near.p, near.q);
+  // (b's rim only now: a's walk proves nearly every pair that comes this far)
+  const Rim rim_b = make_rim(b, -delta);
   if (rim_downhill(rim_b, a, near) && proven_closest(a, b, near.q, near.p))
     return pair(near.q, near.p);
 
