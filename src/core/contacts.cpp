@@ -148,8 +148,16 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     const Eigen::Vector4d d = q.dot(q0) < 0.0 ? Eigen::Vector4d(q + q0) : Eigen::Vector4d(q - q0);
     return 2.0 * shape_.r1 * d.norm();
   };
+  // a's bound, once for its run of pairs
   std::uint32_t turned_floe = ~std::uint32_t{0};  // the floe whose bound turned_a holds
   double turned_a = 0.0;
+  auto turned_of = [&](std::uint32_t a) {
+    if (a != turned_floe) {
+      turned_floe = a;
+      turned_a = turned_since_rebuild(a);
+    }
+    return turned_a;
+  };
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -163,16 +171,12 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     const Vec3 cb = shifted_in_y(floes.position[p.b], p.shift_y);
     const Vec3 offset = cb - ca;
     if (apart.spare > 0.0f) {
-      // the move first: the turns' bounds only where it leaves room (a's once for its pairs)
+      // the move first: the turns' bounds only where it leaves room
       const double room = static_cast<double>(apart.spare) - static_cast<double>(apart.turned);
       const Vec3 move = offset - Vec3(apart.dx, apart.dy, apart.dz);
       const double moved2 = move.squaredNorm();
       if (moved2 < room * room && room > 0.0) {
-        if (p.a != turned_floe) {
-          turned_floe = p.a;
-          turned_a = turned_since_rebuild(p.a);
-        }
-        if (std::sqrt(moved2) + turned_a + turned_since_rebuild(p.b) < room) {
+        if (std::sqrt(moved2) + turned_of(p.a) + turned_since_rebuild(p.b) < room) {
           ++skipped;
           return;
         }
@@ -188,7 +192,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const double spare = g.distance - apart_distance - apart_margin;
       if (spare > 0.0) {
         apart = {static_cast<float>(offset.x()), static_cast<float>(offset.y()), static_cast<float>(offset.z()),
-                 static_cast<float>(spare), static_cast<float>(turned_since_rebuild(p.a) + turned_since_rebuild(p.b) + apart_margin)};
+                 static_cast<float>(spare), static_cast<float>(turned_of(p.a) + turned_since_rebuild(p.b) + apart_margin)};
       }
     }
   };

@@ -11,7 +11,6 @@
 #pragma once
 
 #include <cmath>
-#include <limits>
 
 #include "core/scene.hpp"
 #include "core/state.hpp"

@@ -427,32 +427,31 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
   // Out of the faces' reach, the single point presses nowhere either when the pair is apart
   // along the centre line or along either axis (on a's axis b's disk spans r1b sin(theta)
   // either side of its centre's height, a's none): a third of the pairs left in a pile
-  if (g.share == 0.0 && !face) {
-    // the faces alone, out of reach: not touching, and apart by at least the same bound
-    // (which the contact stage's skip of pairs proven apart reads)
-    const double along_a = std::abs(ha) - b.r1 * sin_theta;
-    const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
-    g.distance = std::max(gap, std::max(along_a, along_b));
-  }
-  if (g.share > 0.0 && !face) {
+  if (!face) {
     const double along_a = std::abs(ha) - b.r1 * sin_theta;
     const double along_b = std::abs(delta.dot(b.axis)) - a.r1 * sin_theta;
     const double bound = std::max(gap, std::max(along_a, along_b));
-    if (bound >= reach) {
-      apart(bound);
-      return g;
-    }
-    // along the given direction, usually last step's closest one: the near misses of a pile
-    // (rims passing within a few centimetres, their extents along the centre line and the
-    // axes overlapping) barely move in a step, and this bounds most of them apart. The margin
-    // is far above the bound's round-off, and the closest points' distance is never below
-    // the bound, so a pair let through here would have been found apart there too
-    if (separation && separation->squaredNorm() > 0.0) {
-      const Vec3& n = *separation;
-      const double along_n = n.dot(delta) - a.r1 * n.cross(a.axis).norm() - b.r1 * n.cross(b.axis).norm();
-      if (along_n >= reach + 1e-12 * (a.r1 + b.r1 + reach)) {
-        apart(along_n);
+    if (g.share == 0.0) {
+      // the faces alone, out of reach: not touching, and apart by at least the same bound
+      // (which the contact stage's skip of pairs proven apart reads)
+      g.distance = bound;
+    } else {
+      if (bound >= reach) {
+        apart(bound);
         return g;
+      }
+      // along the given direction, usually last step's closest one: the near misses of a
+      // pile (rims passing within a few centimetres, their extents along the centre line and
+      // the axes overlapping) barely move in a step, and this bounds most of them apart. The
+      // margin is far above the bound's round-off, and the closest points' distance is never
+      // below the bound, so a pair let through here would have been found apart there too
+      if (separation && separation->squaredNorm() > 0.0) {
+        const Vec3& n = *separation;
+        const double along_n = n.dot(delta) - a.r1 * n.cross(a.axis).norm() - b.r1 * n.cross(b.axis).norm();
+        if (along_n >= reach + 1e-12 * (a.r1 + b.r1 + reach)) {
+          apart(along_n);
+          return g;
+        }
       }
     }
   }
