@@ -215,7 +215,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
 }
 
 bool record_less(const ContactRecord& x, const ContactRecord& y) {
-  return x.id_a < y.id_a || (x.id_a == y.id_a && x.id_b < y.id_b);
+  return x.key_a < y.key_a || (x.key_a == y.key_a && x.key_b < y.key_b);
 }
 
 std::vector<ContactRecord>::const_iterator find_record(const std::vector<ContactRecord>& history,
@@ -252,20 +252,20 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
   const ContactGeometry& g = c.geometry;
   ContactResult& r = c.result;
   r = ContactResult{};
-  const std::uint32_t id_a = floes.id[c.a];
-  const std::uint32_t id_b = c.barrier ? barrier_id : floes.id[c.b];
+  const std::uint32_t key_a = floes.key[c.a];
+  const std::uint32_t key_b = c.barrier ? barrier_key : floes.key[c.b];
 
   ContactRecord& rec = c.record;
   rec = ContactRecord{};
-  rec.id_a = id_a;
-  rec.id_b = id_b;
+  rec.key_a = key_a;
+  rec.key_b = key_b;
   // last step's record of this pair: the history is sorted by ids, as the contacts are
   const auto h = find_record(history_, rec, hint);
   hint = static_cast<std::size_t>(h - history_.begin());
   std::uint64_t was_touching = 0;
   Vec3 tangential = Vec3::Zero();
   double twist = 0.0;
-  if (h != history_.end() && h->id_a == id_a && h->id_b == id_b) {
+  if (h != history_.end() && h->key_a == key_a && h->key_b == key_b) {
     was_touching = h->touching;
     tangential = h->tangential;
     twist = h->twist;
@@ -592,7 +592,7 @@ void ContactStage::sum_contact(const Active& c, FloeArrays& floes) {
       ++stats_.barrier_overruns;
       if (past > stats_.barrier_overrun_depth) {
         stats_.barrier_overrun_depth = past;
-        stats_.overrun_floe = rec.id_a;
+        stats_.overrun_floe = floes.id[c.a];
       }
     }
     through = x - core_reach - shape_.r2 >= *barrier_x_;
@@ -606,16 +606,50 @@ void ContactStage::sum_contact(const Active& c, FloeArrays& floes) {
   stats_.abs_power += r.abs_power;
   if (r.max_overlap > stats_.max_overlap) {
     stats_.max_overlap = r.max_overlap;
-    stats_.worst_a = rec.id_a;
-    stats_.worst_b = rec.id_b;
+    stats_.worst_a = floes.id[c.a];
+    stats_.worst_b = c.barrier ? barrier_id : floes.id[c.b];
   }
   if (through && stats_.interpenetrations++ == 0) {
-    stats_.cut_a = rec.id_a;
-    stats_.cut_b = rec.id_b;
+    stats_.cut_a = floes.id[c.a];
+    stats_.cut_b = c.barrier ? barrier_id : floes.id[c.b];
   }
   if (r.pressed) ++stats_.contacts;
   // a pair in reach that presses nowhere and keeps no spring leaves no record
   if (r.pressed || rec.tangential.squaredNorm() > 0.0) next_history_.push_back(rec);
+}
+
+void ContactStage::floes_reordered(const std::vector<std::uint32_t>& old_keys, const std::vector<std::uint32_t>& order) {
+  // old slot -> new slot (= new key)
+  std::vector<std::uint32_t>& new_slot = reorder_slot_;
+  new_slot.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
+  // the new key of a floe's old one; false: it has left
+  auto new_key = [&](std::uint32_t& key) {
+    // the old keys increase along the old slots
+    const auto at = std::lower_bound(old_keys.begin(), old_keys.end(), key);
+    if (at == old_keys.end() || *at != key) return false;
+    key = new_slot[static_cast<std::size_t>(at - old_keys.begin())];
+    return true;
+  };
+  constexpr std::uint64_t half = (std::uint64_t{1} << face_bit_b) - 1;  // a's face points
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < history_.size(); ++k) {
+    const ContactRecord old = history_[k];
+    ContactRecord r = old;
+    if (!new_key(r.key_a) || (r.key_b != barrier_key && !new_key(r.key_b))) continue;
+    if (r.key_b != barrier_key && r.key_b < r.key_a) {
+      // the pair turned about: a is now b. The spring's force on the new b is minus that on
+      // the old; the twist, the moment on b about the normal from a to b, keeps its sign (both
+      // turn about); the face points' bits change halves
+      std::swap(r.key_a, r.key_b);
+      r.tangential = -r.tangential;
+      r.touching = (old.touching & ~((half << face_bit_b) | half)) | ((old.touching & half) << face_bit_b) |
+                   ((old.touching >> face_bit_b) & half);
+    }
+    history_[out++] = r;
+  }
+  history_.resize(out);
+  std::sort(history_.begin(), history_.end(), record_less);
 }
 
 void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {

@@ -19,12 +19,15 @@
 
 namespace pancake {
 
+// the barrier's place in a pair of floe ids, and in a pair of keys (FloeArrays::key)
 inline constexpr std::uint32_t barrier_id = 0xFFFFFFFFu;
+inline constexpr std::uint32_t barrier_key = barrier_id;
 
-// what a contact carries from one step to the next, keyed by the floe ids
+// what a contact carries from one step to the next, keyed by the floes' keys (the history is
+// in key order, as the contacts are; FloeArrays)
 struct ContactRecord {
-  std::uint32_t id_a = 0;
-  std::uint32_t id_b = 0;  // barrier_id for the barrier
+  std::uint32_t key_a = 0;
+  std::uint32_t key_b = 0;  // barrier_key for the barrier
   // bit p: point p pressed at the last step (core/face_contact.hpp numbers them)
   std::uint64_t touching = 0;
   // N, the contact's tangential spring: its force on b (Eigen does not zero on construction: we do)
@@ -32,7 +35,7 @@ struct ContactRecord {
   double twist = 0.0;  // N m, its twisting spring: the moment on b about the contact normal
 };
 
-// records in order of (id_a, id_b), as the history keeps them
+// records in order of (key_a, key_b), as the history keeps them
 bool record_less(const ContactRecord& x, const ContactRecord& y);
 
 // std::lower_bound(history, key, record_less), found by galloping from position hint: the
@@ -125,6 +128,11 @@ class ContactStage {
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }
   void set_history(std::vector<ContactRecord> h) { history_ = std::move(h); }
+  // the floes were reordered (FloeArrays::reorder with `order`; old_keys: their keys before):
+  // the history follows them to their new keys, a pair whose two floes swap places turned
+  // about (its spring's force on the other floe, its face points' halves swapped), and is
+  // sorted again; records of floes no longer present are dropped
+  void floes_reordered(const std::vector<std::uint32_t>& old_keys, const std::vector<std::uint32_t>& order);
   const ContactLaw& law() const { return law_; }
   const NeighbourList& neighbours() const { return neighbours_; }
 
@@ -205,6 +213,7 @@ class ContactStage {
   std::vector<double> find_evaluate_seconds_;  // in find_and_evaluate: each block's two parts, s
   std::vector<double> block_next_share_;
   std::vector<ContactRecord> history_, next_history_;
+  std::vector<std::uint32_t> reorder_slot_;  // floes_reordered: each old slot's new one
   // for each pair of the neighbour list, its closest direction when last computed (zero: not
   // yet), which bounds most near misses apart at the next step (floe_floe_contact). It only
   // saves work: a step restored without it gives the same bits. Cleared when the list is

@@ -1,5 +1,6 @@
 #include "core/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -23,6 +24,15 @@ using Clock = std::chrono::steady_clock;
 
 // s between top-ups of the inflow zone
 constexpr double inflow_check_interval = 0.25;
+
+// Every this many steps a world of at least reorder_min_floes floes puts its floes in space
+// order (reorder_floes): a floe's neighbours then lie near it in memory, and each thread's
+// block of slots is a region of the domain whose floes the other thread seldom touches. A
+// pile's floes come from all over the layer, so in id order a contact's two floes lay
+// anywhere in the arrays. Floes move little in relation to each other between two reorders;
+// the reorder itself (a sort, and the neighbour list rebuilt) costs about a step
+constexpr std::uint64_t reorder_interval = 1000;
+constexpr std::size_t reorder_min_floes = 1024;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -171,6 +181,7 @@ World::World(const Scene& scene)
 void World::step(bool settle) {
   integrate_positions();
   apply_boundaries();
+  if (steps_ % reorder_interval == 0 && floes_.size() >= reorder_min_floes) reorder_floes();
   compute_forces();
   if (!settle && kicks_can_run_on_) {
     // the ledger first, from the velocities the kick is about to give, which nothing else
@@ -248,6 +259,43 @@ void World::apply_boundaries() {
     ledger_.work_boundary += ex.energy;
     ledger_.flowed += std::abs(ex.energy);
     next_inflow_ += inflow_check_interval;
+  }
+  times_.boundaries += seconds_since(t0);
+}
+
+void World::reorder_floes() {
+  const auto t0 = Clock::now();
+  // cells one contact reach wide across x and y, from the least x, in strips across the
+  // domain: by x's cell, then y's (on the paper's 8.75 m wide domain a floe's neighbours are
+  // then within about a hundred slots of it; a Z-order curve over the same cells was 1% slower
+  // in a pile on two threads). A floe whose position is not finite goes last (the health check
+  // reports it)
+  const double cell = 2.0 * shape_.outer_radius();
+  double x0 = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : floes_.position)
+    if (std::isfinite(p.x())) x0 = std::min(x0, p.x());
+  const std::size_t n = floes_.size();
+  auto cell_of = [cell](double v) {
+    const double c = std::floor(v / cell);
+    return c >= 0.0 && c < 65535.0 ? static_cast<std::uint32_t>(c) : 0xFFFFu;
+  };
+  reorder_codes_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = floes_.position[i];
+    const std::uint64_t code = p.allFinite() ? (std::uint64_t{cell_of(p.x() - x0)} << 16 | cell_of(p.y())) : ~std::uint32_t{0};
+    reorder_codes_[i] = code << 32 | static_cast<std::uint64_t>(i);  // ties in slot order
+  }
+  std::sort(reorder_codes_.begin(), reorder_codes_.end());
+  reorder_order_.resize(n);
+  bool same = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    reorder_order_[k] = static_cast<std::uint32_t>(reorder_codes_[k] & 0xFFFFFFFFu);
+    same = same && reorder_order_[k] == k;
+  }
+  if (!same) {
+    reorder_keys_ = floes_.key;
+    floes_.reorder(reorder_order_, reorder_scratch_);
+    if (contacts_) contacts_->floes_reordered(reorder_keys_, reorder_order_);
   }
   times_.boundaries += seconds_since(t0);
 }

@@ -114,6 +114,12 @@ class World {
   Snapshot save() const;
   void restore(const Snapshot& s);
 
+  // The floes put in space order now (by cells across x, then y), their contact history with
+  // them. A step does this itself every 1000 steps (at the steps whose count is a multiple of
+  // it, so that a resumed run does it where the uninterrupted one did) once there are 1024
+  // floes or more. It changes no physics, only the order of the sums over the floes.
+  void reorder_floes();
+
  private:
   void integrate_positions();
   void apply_boundaries();
@@ -161,6 +167,10 @@ class World {
   std::vector<Wave::Sample> surface_;     // per floe: the wave at its x, for this step's effects
   std::size_t buoyancy_index_ = 0;        // in effects_: the one whose time includes surface_'s
   StageTimes times_;
+  // reorder_floes' numbers, kept so that it allocates nothing once they have grown
+  std::vector<std::uint64_t> reorder_codes_;
+  std::vector<std::uint32_t> reorder_order_, reorder_keys_;
+  std::vector<std::uint8_t> reorder_scratch_;
 };
 
 }  // namespace pancake

@@ -116,9 +116,11 @@ EnergyLedger get_ledger(Reader& r) {
 }
 
 void put_floes(Writer& w, const FloeArrays& f) {
+  w.u32(f.next_key);
   w.u64(f.size());
   for (std::size_t i = 0; i < f.size(); ++i) {
     w.u32(f.id[i]);
+    w.u32(f.key[i]);
     w.vec(f.position[i]);
     w.quat(f.orientation[i]);
     w.vec(f.velocity[i]);
@@ -129,13 +131,16 @@ void put_floes(Writer& w, const FloeArrays& f) {
   }
 }
 
-FloeArrays get_floes(Reader& r) {
-  constexpr std::size_t floe_bytes = 4 + 8 * (3 + 4 + 3 + 3 + 3 + 3) + 1;
-  const std::size_t n = r.count(floe_bytes);
+// with_keys: version 6 on; before, the slots were in id order and the ids were the keys
+FloeArrays get_floes(Reader& r, bool with_keys, std::uint32_t next_id) {
   FloeArrays f;
+  f.next_key = with_keys ? r.u32() : next_id;
+  const std::size_t floe_bytes = 4 + (with_keys ? 4 : 0) + 8 * (3 + 4 + 3 + 3 + 3 + 3) + 1;
+  const std::size_t n = r.count(floe_bytes);
   f.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     f.id.push_back(r.u32());
+    f.key.push_back(with_keys ? r.u32() : f.id.back());
     f.position.push_back(r.vec());
     f.orientation.push_back(r.quat());
     f.velocity.push_back(r.vec());
@@ -143,15 +148,17 @@ FloeArrays get_floes(Reader& r) {
     f.force.push_back(r.vec());
     f.torque.push_back(r.vec());
     f.fixed.push_back(r.u8());
+    if (i > 0 && !(f.key[i - 1] < f.key[i])) r.bad("its floes' keys do not increase along the slots");
   }
+  if (n > 0 && !(f.key.back() < f.next_key)) r.bad("its next floe key is not above the floes' keys");
   return f;
 }
 
 void put_history(Writer& w, const std::vector<ContactRecord>& h) {
   w.u64(h.size());
   for (const ContactRecord& c : h) {
-    w.u32(c.id_a);
-    w.u32(c.id_b);
+    w.u32(c.key_a);
+    w.u32(c.key_b);
     w.u64(c.touching);
     w.vec(c.tangential);
     w.f64(c.twist);
@@ -163,8 +170,8 @@ std::vector<ContactRecord> get_history(Reader& r) {
   const std::size_t n = r.count(record_bytes);
   std::vector<ContactRecord> h(n);
   for (ContactRecord& c : h) {
-    c.id_a = r.u32();
-    c.id_b = r.u32();
+    c.key_a = r.u32();
+    c.key_b = r.u32();
     c.touching = r.u64();
     c.tangential = r.vec();
     c.twist = r.f64();
@@ -233,7 +240,7 @@ CheckpointState decode_checkpoint(std::string_view bytes, const std::string& sou
   Reader header(bytes.substr(magic.size(), 12), source);
   const std::uint32_t version = header.u32();
   const std::uint64_t length = header.u64();
-  if (version != checkpoint_version && version != 4)
+  if (version < 4 || version > checkpoint_version)
     head.bad("format version " + std::to_string(version) + ", this pancake reads versions 4 to " +
              std::to_string(checkpoint_version));
   if (length > bytes.size() - header_size || bytes.size() - header_size - length != digest_size)
@@ -250,7 +257,7 @@ CheckpointState decode_checkpoint(std::string_view bytes, const std::string& sou
   s.world.time = r.f64();
   s.world.steps = r.u64();
   s.world.next_id = r.u32();
-  s.world.floes = get_floes(r);
+  s.world.floes = get_floes(r, version >= 6, s.world.next_id);
   s.world.ledger = get_ledger(r);
   s.world.contact_history = get_history(r);
   s.world.inflow_rng = r.u64();

@@ -18,9 +18,11 @@
 namespace pancake {
 
 // 3: the ledger keeps the dashpot loss of the next half kick; 4: one tangential spring and
-// 64 point bits per contact (the face manifold of fixed points); 5: the barrier overrun tally.
-// Version 4 is still read (its tally starts at zero where it resumes: the physics is the same)
-inline constexpr std::uint32_t checkpoint_version = 5;
+// 64 point bits per contact (the face manifold of fixed points); 5: the barrier overrun tally;
+// 6: each floe's key and the next key (the floes in space order, FloeArrays). Versions 4 and 5
+// are still read: their floes are in id order and their contacts keyed by ids, which are
+// then the keys; a version 4 tally starts at zero where it resumes (the physics is the same)
+inline constexpr std::uint32_t checkpoint_version = 6;
 
 struct CheckpointState {
   // the scene it belongs to: a resumed run refuses another scene

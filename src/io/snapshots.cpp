@@ -16,7 +16,7 @@ SnapshotWriter::SnapshotWriter(std::filesystem::path run_dir)
 std::string snapshot_csv(const FloeArrays& floes) {
   std::string o = "id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz\n";
   o.reserve(o.size() + floes.size() * 200);
-  for (std::size_t i = 0; i < floes.size(); ++i) {
+  for (const std::uint32_t i : slots_by_id(floes)) {
     o += std::to_string(floes.id[i]);
     const Vec3& x = floes.position[i];
     const Quat& q = floes.orientation[i];

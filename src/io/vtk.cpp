@@ -40,6 +40,8 @@ void numbers(std::string& o, std::initializer_list<double> values) {
 
 std::string snapshot_vtp(const FloeArrays& f) {
   const std::size_t n = f.size();
+  // the floes in id order, as the CSV snapshots list them
+  const std::vector<std::uint32_t> slot = slots_by_id(f);
   const std::string count = std::to_string(n);
   std::string o;
   o.reserve(512 + n * 400);
@@ -50,28 +52,28 @@ std::string snapshot_vtp(const FloeArrays& f) {
        "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   o += "      <PointData Scalars=\"height\" Vectors=\"velocity\" Normals=\"normal\">\n";
   data_array(o, "Float64", "velocity", 3, n, [&](std::size_t i, std::string& s) {
-    const Vec3& v = f.velocity[i];
+    const Vec3& v = f.velocity[slot[i]];
     numbers(s, {v.x(), v.y(), v.z()});
   });
   data_array(o, "Float64", "height", 1, n,
-             [&](std::size_t i, std::string& s) { append_number(s, f.position[i].z()); });
-  data_array(o, "UInt32", "id", 1, n, [&](std::size_t i, std::string& s) { s += std::to_string(f.id[i]); });
+             [&](std::size_t i, std::string& s) { append_number(s, f.position[slot[i]].z()); });
+  data_array(o, "UInt32", "id", 1, n, [&](std::size_t i, std::string& s) { s += std::to_string(f.id[slot[i]]); });
   data_array(o, "Float64", "orientation", 4, n, [&](std::size_t i, std::string& s) {
-    const Quat& q = f.orientation[i];
+    const Quat& q = f.orientation[slot[i]];
     numbers(s, {q.w(), q.x(), q.y(), q.z()});
   });
   data_array(o, "Float64", "normal", 3, n, [&](std::size_t i, std::string& s) {
-    const Vec3 a = floe_axis(f.orientation[i]);
+    const Vec3 a = floe_axis(f.orientation[slot[i]]);
     numbers(s, {a.x(), a.y(), a.z()});
   });
   data_array(o, "Float64", "angular_velocity", 3, n, [&](std::size_t i, std::string& s) {
-    const Vec3& w = f.angular_velocity[i];
+    const Vec3& w = f.angular_velocity[slot[i]];
     numbers(s, {w.x(), w.y(), w.z()});
   });
   o += "      </PointData>\n";
   o += "      <Points>\n";
   data_array(o, "Float64", "position", 3, n, [&](std::size_t i, std::string& s) {
-    const Vec3& x = f.position[i];
+    const Vec3& x = f.position[slot[i]];
     numbers(s, {x.x(), x.y(), x.z()});
   });
   o += "      </Points>\n";

@@ -422,6 +422,9 @@ std::unique_ptr<World> checkpoint_world(benchmark::State& state) {
   }
   auto world = std::make_unique<World>(load_scene(scene_file));
   world->restore(read_checkpoint(run).world);
+  // in space order, as a run's floes are between their reorders (a checkpoint of version 5 or
+  // before has them in id order)
+  world->reorder_floes();
   return world;
 }
 

@@ -226,26 +226,26 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
   std::vector<ContactRecord> history;
   std::uint32_t a = 1;
   for (int i = 0; i < 300; ++i) {
-    // gaps of 0..2 in id_a and several partners per floe, as a pile's history has
+    // gaps of 0..2 in key_a and several partners per floe, as a pile's history has
     a += static_cast<std::uint32_t>((i * 7) % 3 == 0 ? 2 : (i % 4 == 0 ? 1 : 0));
     ContactRecord r;
-    r.id_a = a;
-    r.id_b = a + 1 + static_cast<std::uint32_t>(i % 5) * 3;
-    if (!history.empty() && !record_less(history.back(), r)) r.id_b = history.back().id_b + 1;
+    r.key_a = a;
+    r.key_b = a + 1 + static_cast<std::uint32_t>(i % 5) * 3;
+    if (!history.empty() && !record_less(history.back(), r)) r.key_b = history.back().key_b + 1;
     history.push_back(r);
   }
   ASSERT_TRUE(std::is_sorted(history.begin(), history.end(), record_less));
   std::vector<ContactRecord> keys = history;  // present
   for (const ContactRecord& r : history) {     // absent: between and around the present ones
     ContactRecord k = r;
-    k.id_b += 1;
+    k.key_b += 1;
     keys.push_back(k);
-    k.id_b = 0;
+    k.key_b = 0;
     keys.push_back(k);
   }
   keys.push_back(ContactRecord{});  // before all
   ContactRecord last;
-  last.id_a = a + 10;
+  last.key_a = a + 10;
   keys.push_back(last);  // after all
   const std::vector<ContactRecord> empty;
   int checked = 0;
@@ -254,7 +254,7 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
       const auto expected = std::lower_bound(h->begin(), h->end(), key, record_less);
       for (std::size_t hint = 0; hint <= h->size() + 2; ++hint) {
         ASSERT_EQ(find_record(*h, key, hint) - h->begin(), expected - h->begin())
-            << "key (" << key.id_a << ", " << key.id_b << ") hint " << hint;
+            << "key (" << key.key_a << ", " << key.key_b << ") hint " << hint;
         ++checked;
       }
     }

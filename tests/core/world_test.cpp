@@ -161,5 +161,55 @@ TEST(World, WorldsWhoseKicksCannotRunOnAlwaysSettle) {
   EXPECT_TRUE(spheres.velocities_ahead());
 }
 
+// A layer of more than 1024 floes is put in space order at step 0 and every 1000 steps after
+// (World::reorder_floes): right after a reorder each floe's cell (across x, then y) is at or
+// after the last slot's. A world restored from a save before step 1000 reorders where the
+// first one does, and the two go on to the bit: what the reorder depends on is in the save.
+// The inflow adds floes and the outflow takes them away in between (new keys, erased ones)
+TEST(World, LargeLayersArePutInSpaceOrderAndResumeAcrossIt) {
+  Scene scene = paper_inflow_scene(10.0);
+  scene.domain.length = 200.0;
+  scene.barrier->position = 200.0;
+  World w(scene);
+  ASSERT_GE(w.floes().size(), 1024u);
+  const double cell = 2.0 * w.shape().outer_radius();
+  auto in_space_order = [cell](const FloeArrays& f) {
+    double x0 = f.position[0].x();
+    for (const Vec3& p : f.position) x0 = std::min(x0, p.x());
+    auto cell_of = [&](std::size_t i) {
+      return std::make_pair(std::floor((f.position[i].x() - x0) / cell), std::floor(f.position[i].y() / cell));
+    };
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (cell_of(i) < cell_of(i - 1)) return false;
+    return true;
+  };
+  EXPECT_FALSE(in_space_order(w.floes()));  // the random layer is placed in no such order
+  w.step();
+  EXPECT_TRUE(in_space_order(w.floes()));
+  while (w.steps() < 990) w.step();
+  World resumed(scene);
+  resumed.restore(w.save());
+  bool reordered = false;
+  while (w.steps() < 1040) {
+    w.step();
+    resumed.step();
+    if (w.steps() == 1001) reordered = in_space_order(w.floes());
+    expect_same_floes(resumed.floes(), w.floes(), static_cast<int>(w.steps()));
+  }
+  EXPECT_TRUE(reordered);
+  EXPECT_EQ(resumed.floes().id, w.floes().id);
+  EXPECT_EQ(resumed.floes().key, w.floes().key);
+  EXPECT_EQ(resumed.floes().next_key, w.floes().next_key);
+  const World::Snapshot a = resumed.save(), b = w.save();
+  ASSERT_EQ(a.contact_history.size(), b.contact_history.size());
+  for (std::size_t k = 0; k < a.contact_history.size(); ++k) {
+    EXPECT_EQ(a.contact_history[k].key_a, b.contact_history[k].key_a);
+    EXPECT_EQ(a.contact_history[k].key_b, b.contact_history[k].key_b);
+    EXPECT_EQ(a.contact_history[k].tangential, b.contact_history[k].tangential);
+  }
+  EXPECT_EQ(a.ledger.dissipated_normal, b.ledger.dissipated_normal);
+  EXPECT_GT(a.contact_history.size(), 0u);
+}
+
 }  // namespace
 }  // namespace pancake

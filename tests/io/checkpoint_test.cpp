@@ -35,8 +35,10 @@ void expect_same(const Quat& a, const Quat& b) {
 
 void expect_same(const FloeArrays& a, const FloeArrays& b) {
   ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.next_key, b.next_key);
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.id[i], b.id[i]);
+    EXPECT_EQ(a.key[i], b.key[i]);
     expect_same(a.position[i], b.position[i]);
     expect_same(a.orientation[i], b.orientation[i]);
     expect_same(a.velocity[i], b.velocity[i]);
@@ -63,6 +65,8 @@ CheckpointState sample_state() {
   s.world.floes.torque[0] = Vec3(-7.0, 0.0625, 1e10);
   s.world.floes.force[1] = Vec3(0.5, 0.25, -0.125);
   s.world.floes.torque[1] = Vec3(11, 12, 13);
+  s.world.floes.key = {5, 700000000u};
+  s.world.floes.next_key = 3000000000u;
   EnergyLedger& l = s.world.ledger;
   l.kinetic = 1.5;
   l.potential = -2.25;
@@ -75,14 +79,14 @@ CheckpointState sample_state() {
   l.flowed = 9.6;
   l.initial_total = -10.7;
   ContactRecord a;
-  a.id_a = 3;
-  a.id_b = 9;
+  a.key_a = 5;
+  a.key_b = 700000000u;
   a.touching = (std::uint64_t{1} << 48) | 0b1011;
   a.tangential = Vec3(0.1, -0.2, 1e-9);
   a.twist = -3.25e-7;
   ContactRecord b;
-  b.id_a = 9;
-  b.id_b = barrier_id;
+  b.key_a = 700000000u;
+  b.key_b = barrier_key;
   b.touching = 1;
   s.world.contact_history = {a, b};
   s.world.inflow_rng = 0x9E3779B97F4A7C15ull;
@@ -144,8 +148,8 @@ TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
   ASSERT_EQ(r.world.contact_history.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     const ContactRecord &x = r.world.contact_history[k], &y = s.world.contact_history[k];
-    EXPECT_EQ(x.id_a, y.id_a);
-    EXPECT_EQ(x.id_b, y.id_b);
+    EXPECT_EQ(x.key_a, y.key_a);
+    EXPECT_EQ(x.key_b, y.key_b);
     EXPECT_EQ(x.touching, y.touching);
     expect_same(x.tangential, y.tangential);
     EXPECT_EQ(bits(x.twist), bits(y.twist));
@@ -231,13 +235,41 @@ TEST(Checkpoint, ForeignFilesAndOtherVersionsAreRefused) {
   EXPECT_FALSE(refusal(longer).empty());
 }
 
-// Version 4 had everything but the barrier overrun tally (u64, f64, u32, f64, f64, u32 at
-// the payload's end): it is read, with an empty tally; version 3 is refused
-TEST(Checkpoint, Version4IsReadWithAnEmptyTally) {
-  const CheckpointState s = sample_state();
-  const std::string v5 = encode_checkpoint(s);
+// the payload of version 5 from that of version 6: without the floes' keys, which it did not
+// have (the next key, u32, before the floe count, and each floe's, u32, after its id). The
+// floes follow the scene's digest (u64 length and its text) and dt, time, steps and next_id
+std::string without_keys(const std::string& v6, const CheckpointState& s) {
+  const std::size_t floes_at = 8 + s.scene_sha256.size() + 8 + 8 + 8 + 4;
+  const std::size_t floe_bytes = 4 + 4 + 8 * (3 + 4 + 3 + 3 + 3 + 3) + 1;
+  std::string out = v6.substr(0, floes_at);
+  out += v6.substr(floes_at + 4, 8);  // the count
+  std::size_t at = floes_at + 4 + 8;
+  for (std::size_t i = 0; i < s.world.floes.size(); ++i, at += floe_bytes) {
+    out += v6.substr(at, 4);                   // the id
+    out += v6.substr(at + 8, floe_bytes - 8);  // the rest, past the key
+  }
+  return out + v6.substr(at);
+}
+
+// Version 5 had no floe keys: its floes are in id order and its contacts keyed by ids, which
+// become the keys (the next key: the next id). Version 4 had everything of 5 but the barrier
+// overrun tally (u64, f64, u32, f64, f64, u32 at the payload's end): it is read, with an
+// empty tally; version 3 is refused
+TEST(Checkpoint, Versions4And5AreReadWithTheIdsAsKeys) {
+  CheckpointState s = sample_state();
+  const std::string v6 = encode_checkpoint(s);
   const std::size_t header = 8 + 4 + 8, tally = 8 + 8 + 4 + 8 + 8 + 4;
-  const std::string payload = v5.substr(header, v5.size() - header - 32 - tally);
+  const std::string v5 = without_keys(v6.substr(header, v6.size() - header - 32), s);
+  // what the old versions mean: keys are ids
+  for (std::size_t i = 0; i < s.world.floes.size(); ++i) s.world.floes.key[i] = s.world.floes.id[i];
+  s.world.floes.next_key = s.world.next_id;
+  const CheckpointState r5 = decode_checkpoint(checkpoint_bytes(5, v5), "v5");
+  expect_same(r5.world.floes, s.world.floes);
+  EXPECT_EQ(r5.overrun.floe_steps, s.overrun.floe_steps);
+  ASSERT_EQ(r5.world.contact_history.size(), s.world.contact_history.size());
+  EXPECT_EQ(r5.world.contact_history[0].key_b, s.world.contact_history[0].key_b);
+
+  const std::string payload = v5.substr(0, v5.size() - tally);
   const CheckpointState r = decode_checkpoint(checkpoint_bytes(4, payload), "v4");
   EXPECT_EQ(r.floe_steps, s.floe_steps);
   EXPECT_EQ(r.profile_text, s.profile_text);
@@ -245,11 +277,22 @@ TEST(Checkpoint, Version4IsReadWithAnEmptyTally) {
   EXPECT_EQ(r.overrun.floe_steps, 0u);
   EXPECT_EQ(r.overrun.first_time, -1.0);
   EXPECT_EQ(r.overrun.deepest, 0.0);
-  // the same payload as version 5 ends early, and as version 3 is another format
+  // the same payload as version 5 ends early, as version 6 is another layout, and as version
+  // 3 another format
   EXPECT_THROW(decode_checkpoint(checkpoint_bytes(5, payload), "v5"), InputError);
+  EXPECT_THROW(decode_checkpoint(checkpoint_bytes(6, v5), "v6"), InputError);
   EXPECT_TRUE(contains(refusal(checkpoint_bytes(3, payload)), "version"));
   // the helper writes what encode_checkpoint writes
-  EXPECT_EQ(checkpoint_bytes(5, v5.substr(header, v5.size() - header - 32)), v5);
+  EXPECT_EQ(checkpoint_bytes(6, v6.substr(header, v6.size() - header - 32)), v6);
+}
+
+TEST(Checkpoint, FloeKeysOutOfOrderAreRefused) {
+  CheckpointState s = sample_state();
+  std::swap(s.world.floes.key[0], s.world.floes.key[1]);
+  EXPECT_TRUE(contains(refusal(encode_checkpoint(s)), "keys do not increase"));
+  s = sample_state();
+  s.world.floes.next_key = s.world.floes.key.back();
+  EXPECT_TRUE(contains(refusal(encode_checkpoint(s)), "next floe key"));
 }
 
 TEST(Checkpoint, ReadingAMissingOrCorruptFileIsAnInputError) {
