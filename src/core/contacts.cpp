@@ -259,7 +259,7 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
   rec = ContactRecord{};
   rec.key_a = key_a;
   rec.key_b = key_b;
-  // last step's record of this pair: the history is sorted by ids, as the contacts are
+  // last step's record of this pair: the history is sorted by keys, as the contacts are
   const auto h = find_record(history_, rec, hint);
   hint = static_cast<std::size_t>(h - history_.begin());
   std::uint64_t was_touching = 0;

@@ -40,7 +40,7 @@ bool record_less(const ContactRecord& x, const ContactRecord& y);
 
 // std::lower_bound(history, key, record_less), found by galloping from position hint: the
 // same position, in a few probes when it lies near the hint. Contacts and their records are
-// both in id order, so each contact's record is usually just past the last one found (a
+// both in key order, so each contact's record is usually just past the last one found (a
 // binary search over the whole history cost about 8% of the force stage in a pile)
 std::vector<ContactRecord>::const_iterator find_record(const std::vector<ContactRecord>& history,
                                                        const ContactRecord& key, std::size_t hint);
@@ -157,7 +157,7 @@ class ContactStage {
     ContactRecord record;  // what the contact carries to the next step
   };
   // the forces of contact c into its result and its record; hint: where the last contact
-  // this thread evaluated found its record (contacts and records are both in id order, so the
+  // this thread evaluated found its record (contacts and records are both in key order, so the
   // next one is usually just after it)
   // velocities(i, v, w): floe i's velocity and angular velocity at the force evaluation
   template <class Velocities>
