@@ -64,13 +64,7 @@ TEST(FloeArrays, ReorderMovesEveryArrayAndNumbersTheKeysAnew) {
 }
 
 ContactRecord record(std::uint32_t a, std::uint32_t b, std::uint64_t touching, const Vec3& tangential, double twist) {
-  ContactRecord r;
-  r.key_a = a;
-  r.key_b = b;
-  r.touching = touching;
-  r.tangential = tangential;
-  r.twist = twist;
-  return r;
+  return {a, b, touching, tangential, twist};
 }
 
 TEST(ContactStage, ReorderedFloesTakeTheirRecordsAlong) {
