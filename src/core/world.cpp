@@ -33,6 +33,11 @@ constexpr double inflow_check_interval = 0.25;
 // the reorder itself (a sort, and the neighbour list rebuilt) costs about a step
 constexpr std::uint64_t reorder_interval = 1000;
 constexpr std::size_t reorder_min_floes = 1024;
+// and does so when more than one slot in this many holds a floe whose cell comes before the
+// last slot's: a pile made from a layer in id order has about half its slots so, a layer put
+// in order and drifting as a whole, or a sphere layer whose spheres are made row by row, under
+// a sixth (such a layer gained nothing from its reorders, which rebuilt the neighbour list)
+constexpr std::size_t reorder_disorder = 4;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -181,7 +186,7 @@ World::World(const Scene& scene)
 void World::step(bool settle) {
   integrate_positions();
   apply_boundaries();
-  if (steps_ % reorder_interval == 0 && floes_.size() >= reorder_min_floes) reorder_floes();
+  if (steps_ % reorder_interval == 0 && floes_.size() >= reorder_min_floes) reorder_floes_if_disordered();
   compute_forces();
   if (!settle && kicks_can_run_on_) {
     // the ledger first, from the velocities the kick is about to give, which nothing else
@@ -263,8 +268,7 @@ void World::apply_boundaries() {
   times_.boundaries += seconds_since(t0);
 }
 
-void World::reorder_floes() {
-  const auto t0 = Clock::now();
+std::size_t World::space_codes() {
   // cells one contact reach wide across x and y, from the least x, in strips across the
   // domain: by x's cell, then y's (on the paper's 8.75 m wide domain a floe's neighbours are
   // then within about a hundred slots of it; a Z-order curve over the same cells was 1% slower
@@ -280,23 +284,46 @@ void World::reorder_floes() {
     return c >= 0.0 && c < 65535.0 ? static_cast<std::uint32_t>(c) : 0xFFFFu;
   };
   reorder_codes_.resize(n);
+  std::size_t descents = 0;
+  std::uint64_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p = floes_.position[i];
     const std::uint64_t code = p.allFinite() ? (std::uint64_t{cell_of(p.x() - x0)} << 16 | cell_of(p.y())) : ~std::uint32_t{0};
+    if (code < last) ++descents;
+    last = code;
     reorder_codes_[i] = code << 32 | static_cast<std::uint64_t>(i);  // ties in slot order
   }
+  return descents;
+}
+
+void World::apply_space_order() {
   std::sort(reorder_codes_.begin(), reorder_codes_.end());
+  const std::size_t n = floes_.size();
   reorder_order_.resize(n);
   bool same = true;
   for (std::size_t k = 0; k < n; ++k) {
     reorder_order_[k] = static_cast<std::uint32_t>(reorder_codes_[k] & 0xFFFFFFFFu);
     same = same && reorder_order_[k] == k;
   }
-  if (!same) {
-    reorder_keys_ = floes_.key;
-    floes_.reorder(reorder_order_, reorder_scratch_);
-    if (contacts_) contacts_->floes_reordered(reorder_keys_, reorder_order_);
-  }
+  if (same) return;
+  reorder_keys_ = floes_.key;
+  floes_.reorder(reorder_order_, reorder_scratch_);
+  if (contacts_) contacts_->floes_reordered(reorder_keys_, reorder_order_);
+}
+
+void World::reorder_floes() {
+  const auto t0 = Clock::now();
+  space_codes();
+  apply_space_order();
+  times_.boundaries += seconds_since(t0);
+}
+
+void World::reorder_floes_if_disordered() {
+  const auto t0 = Clock::now();
+  // a layer whose floes keep their places is left as it is: the reorder would rebuild the
+  // neighbour list for little (in the sphere layer against LAMMPS, reordering every 1000 steps
+  // cost 1%)
+  if (space_codes() * reorder_disorder > floes_.size()) apply_space_order();
   times_.boundaries += seconds_since(t0);
 }
 

@@ -117,7 +117,8 @@ class World {
   // The floes put in space order now (by cells across x, then y), their contact history with
   // them. A step does this itself every 1000 steps (at the steps whose count is a multiple of
   // it, so that a resumed run does it where the uninterrupted one did) once there are 1024
-  // floes or more. It changes no physics, only the order of the sums over the floes.
+  // floes or more, where more than one slot in 4 holds a floe whose cell comes before the
+  // last slot's. It changes no physics, only the order of the sums over the floes.
   void reorder_floes();
 
  private:
@@ -167,6 +168,13 @@ class World {
   std::vector<Wave::Sample> surface_;     // per floe: the wave at its x, for this step's effects
   std::size_t buoyancy_index_ = 0;        // in effects_: the one whose time includes surface_'s
   StageTimes times_;
+  // each floe's cell code and slot into reorder_codes_; returns how many slots hold a floe
+  // whose cell comes before the last slot's
+  std::size_t space_codes();
+  // the floes in the order of reorder_codes_, sorted
+  void apply_space_order();
+  // reorder_floes, where the floes have left enough of their space order
+  void reorder_floes_if_disordered();
   // reorder_floes' numbers, kept so that it allocates nothing once they have grown
   std::vector<std::uint64_t> reorder_codes_;
   std::vector<std::uint32_t> reorder_order_, reorder_keys_;

@@ -161,11 +161,12 @@ TEST(World, WorldsWhoseKicksCannotRunOnAlwaysSettle) {
   EXPECT_TRUE(spheres.velocities_ahead());
 }
 
-// A layer of more than 1024 floes is put in space order at step 0 and every 1000 steps after
-// (World::reorder_floes): right after a reorder each floe's cell (across x, then y) is at or
-// after the last slot's. A world restored from a save before step 1000 reorders where the
-// first one does, and the two go on to the bit: what the reorder depends on is in the save.
-// The inflow adds floes and the outflow takes them away in between (new keys, erased ones)
+// A layer of more than 1024 floes is put in space order at its first step, the random layer
+// being in no such order (World::reorder_floes): then each floe's cell (across x, then y) is at
+// or after the last slot's. A world restored from a save made before it reorders as the first
+// one does, and the two go on to the bit: what the reorder depends on is in the save. Every
+// 1000 steps the world looks again, and leaves a layer that has kept its order as it is (the
+// inflow adds floes and the outflow takes them away in between: new keys, erased ones)
 TEST(World, LargeLayersArePutInSpaceOrderAndResumeAcrossIt) {
   Scene scene = paper_inflow_scene(10.0);
   scene.domain.length = 200.0;
@@ -183,20 +184,19 @@ TEST(World, LargeLayersArePutInSpaceOrderAndResumeAcrossIt) {
       if (cell_of(i) < cell_of(i - 1)) return false;
     return true;
   };
-  EXPECT_FALSE(in_space_order(w.floes()));  // the random layer is placed in no such order
-  w.step();
-  EXPECT_TRUE(in_space_order(w.floes()));
-  while (w.steps() < 990) w.step();
+  EXPECT_FALSE(in_space_order(w.floes()));
   World resumed(scene);
   resumed.restore(w.save());
-  bool reordered = false;
-  while (w.steps() < 1040) {
+  const std::vector<std::uint32_t> ids_before = w.floes().id;
+  for (int step = 1; step <= 40; ++step) {
     w.step();
     resumed.step();
-    if (w.steps() == 1001) reordered = in_space_order(w.floes());
-    expect_same_floes(resumed.floes(), w.floes(), static_cast<int>(w.steps()));
+    if (step == 1) {
+      EXPECT_TRUE(in_space_order(w.floes()));
+      EXPECT_NE(w.floes().id, ids_before);
+    }
+    expect_same_floes(resumed.floes(), w.floes(), step);
   }
-  EXPECT_TRUE(reordered);
   EXPECT_EQ(resumed.floes().id, w.floes().id);
   EXPECT_EQ(resumed.floes().key, w.floes().key);
   EXPECT_EQ(resumed.floes().next_key, w.floes().next_key);
@@ -208,7 +208,21 @@ TEST(World, LargeLayersArePutInSpaceOrderAndResumeAcrossIt) {
     EXPECT_EQ(a.contact_history[k].tangential, b.contact_history[k].tangential);
   }
   EXPECT_EQ(a.ledger.dissipated_normal, b.ledger.dissipated_normal);
-  EXPECT_GT(a.contact_history.size(), 0u);
+  // (the layer is at rest at its start: the contact history a reorder carries is checked by
+  // World.ReorderingTheFloesChangesNoPhysics)
+  // at step 1000 the layer has drifted with the wave, not out of its order: the floes present
+  // before and after keep their slots' order
+  while (w.steps() < 999) w.step();
+  const std::vector<std::uint32_t> before = w.floes().id;
+  w.step();
+  w.step();
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t id : w.floes().id)
+    if (std::find(before.begin(), before.end(), id) != before.end()) kept.push_back(id);
+  std::vector<std::uint32_t> was;
+  for (std::uint32_t id : before)
+    if (std::find(kept.begin(), kept.end(), id) != kept.end()) was.push_back(id);
+  EXPECT_EQ(kept, was);
 }
 
 }  // namespace
