@@ -128,8 +128,8 @@ class ContactStage {
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }
   void set_history(std::vector<ContactRecord> h) { history_ = std::move(h); }
-  // the floes were reordered (FloeArrays::reorder with `order`; old_keys: their keys before):
-  // the history follows them to their new keys, a pair whose two floes swap places turned
+  // the floes are to be reordered (FloeArrays::reorder with `order`; old_keys: their keys
+  // until then, so called before it): the history follows them to their new keys, a pair whose two floes swap places turned
   // about (its spring's force on the other floe, its face points' halves swapped), and is
   // sorted again; records of floes no longer present are dropped
   void floes_reordered(const std::vector<std::uint32_t>& old_keys, const std::vector<std::uint32_t>& order);

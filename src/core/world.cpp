@@ -306,9 +306,9 @@ void World::apply_space_order() {
     same = same && reorder_order_[k] == k;
   }
   if (same) return;
-  reorder_keys_ = floes_.key;
+  // the history first, while the floes still hold their old keys
+  if (contacts_) contacts_->floes_reordered(floes_.key, reorder_order_);
   floes_.reorder(reorder_order_, reorder_scratch_);
-  if (contacts_) contacts_->floes_reordered(reorder_keys_, reorder_order_);
 }
 
 void World::reorder_floes() {

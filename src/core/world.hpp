@@ -177,7 +177,7 @@ class World {
   void reorder_floes_if_disordered();
   // reorder_floes' numbers, kept so that it allocates nothing once they have grown
   std::vector<std::uint64_t> reorder_codes_;
-  std::vector<std::uint32_t> reorder_order_, reorder_keys_;
+  std::vector<std::uint32_t> reorder_order_;
   std::vector<std::uint8_t> reorder_scratch_;
 };
 
