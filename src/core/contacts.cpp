@@ -52,6 +52,10 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
+  if (shape_.r1 > 0.0) {
+    axis_.resize(n);
+    turned_.resize(n);
+  }
 
   // one block of floes per thread: its thread filters the neighbour list's pairs of those
   // floes and finds their contacts. Each pair is on its own, so where the cuts fall cannot
@@ -71,6 +75,19 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   return nb;
 }
 
+void ContactStage::floes_of_block(const FloeArrays& floes, std::size_t t) {
+  if (!(shape_.r1 > 0.0)) return;  // spheres need neither
+  for (std::uint32_t i = block_floes_[t]; i < block_floes_[t + 1]; ++i) {
+    const Eigen::Quaterniond& q = floes.orientation[i];
+    axis_[i] = floe_axis(q);
+    // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
+    const Eigen::Vector4d c = q.coeffs();
+    const Eigen::Vector4d c0 = rebuild_orientation_[i].cast<double>();
+    const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
+    turned_[i] = 2.0 * shape_.r1 * d.norm();
+  }
+}
+
 void ContactStage::find_in_block(const FloeArrays& floes, std::size_t t) {
   neighbours_.pairs_of_floes(floes.position, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value);
   find_block(floes, block_floes_[t], block_floes_[t + 1], block_candidates_[t].value, blocks_[t].value,
@@ -80,14 +97,20 @@ void ContactStage::find_in_block(const FloeArrays& floes, std::size_t t) {
 void ContactStage::find_contacts(const FloeArrays& floes) {
   const std::size_t nb = prepare_blocks(floes);
   if (nb == 1) {
+    floes_of_block(floes, 0);
     find_in_block(floes, 0);
     return;
   }
 #pragma omp parallel num_threads(static_cast<int>(nb))
-  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
-    const auto t0 = std::chrono::steady_clock::now();
-    find_in_block(floes, t);
-    block_seconds_[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  {
+    const auto first = static_cast<std::size_t>(thread_index()), stride = static_cast<std::size_t>(thread_count());
+    for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
+#pragma omp barrier
+    for (std::size_t t = first; t < nb; t += stride) {
+      const auto t0 = std::chrono::steady_clock::now();
+      find_in_block(floes, t);
+      block_seconds_[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   }
 }
 
@@ -141,23 +164,9 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   // 1e-7 of a metre for pairs within a few metres), and the round-off of the quaternions'
   // differences: far above all of them
   const double apart_margin = 1e-6 * (shape_.r1 + shape_.r2);
-  // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
-  auto turned_since_rebuild = [&](std::uint32_t i) {
-    const Eigen::Vector4d q = floes.orientation[i].coeffs();
-    const Eigen::Vector4d q0 = rebuild_orientation_[i].cast<double>();
-    const Eigen::Vector4d d = q.dot(q0) < 0.0 ? Eigen::Vector4d(q + q0) : Eigen::Vector4d(q - q0);
-    return 2.0 * shape_.r1 * d.norm();
-  };
-  // a's bound, once for its run of pairs
-  std::uint32_t turned_floe = ~std::uint32_t{0};  // the floe whose bound turned_a holds
-  double turned_a = 0.0;
-  auto turned_of = [&](std::uint32_t a) {
-    if (a != turned_floe) {
-      turned_floe = a;
-      turned_a = turned_since_rebuild(a);
-    }
-    return turned_a;
-  };
+  // each floe's turn since the list's rebuild and its axis, from floes_of_block
+  const double* turned = turned_.data();
+  const Vec3* axis = axis_.data();
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -176,14 +185,14 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const Vec3 move = offset - Vec3(apart.dx, apart.dy, apart.dz);
       const double moved2 = move.squaredNorm();
       if (moved2 < room * room && room > 0.0) {
-        if (std::sqrt(moved2) + turned_of(p.a) + turned_since_rebuild(p.b) < room) {
+        if (std::sqrt(moved2) + turned[p.a] + turned[p.b] < room) {
           ++skipped;
           return;
         }
       }
     }
-    const CoreDisk da{ca, floe_axis(floes.orientation[p.a]), shape_.r1};
-    const CoreDisk db{cb, floe_axis(floes.orientation[p.b]), shape_.r1};
+    const CoreDisk da{ca, axis[p.a], shape_.r1};
+    const CoreDisk db{cb, axis[p.b], shape_.r1};
     const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
     if (g.touching) {
       out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
@@ -192,7 +201,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const double spare = g.distance - apart_distance - apart_margin;
       if (spare > 0.0) {
         apart = {static_cast<float>(offset.x()), static_cast<float>(offset.y()), static_cast<float>(offset.z()),
-                 static_cast<float>(spare), static_cast<float>(turned_of(p.a) + turned_since_rebuild(p.b) + apart_margin)};
+                 static_cast<float>(spare), static_cast<float>(turned[p.a] + turned[p.b] + apart_margin)};
       }
     }
   };
@@ -207,7 +216,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     for (; k < end && candidates[k].a == a; ++k) pair_contact(candidates[k]);
     if (!floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
-      const CoreDisk da{floes.position[a], floe_axis(floes.orientation[a]), shape_.r1};
+      const CoreDisk da{floes.position[a], spheres ? floe_axis(floes.orientation[a]) : axis[a], shape_.r1};
       const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
       if (g.touching) out.emplace_back(a, 0u, true, 0.0, g, ContactResult{}, ContactRecord{});
     }
@@ -529,6 +538,7 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
   const std::size_t nb = prepare_blocks(floes);
   FindEvaluateSeconds out;
   if (nb == 1) {
+    floes_of_block(floes, 0);
     find_in_block(floes, 0);
     const auto t1 = Clock::now();
     evaluate_block(blocks_[0].value, floes, velocities, dt);
@@ -540,15 +550,20 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
   find_evaluate_seconds_.assign(2 * nb, 0.0);
   const auto t1 = Clock::now();
 #pragma omp parallel num_threads(static_cast<int>(nb))
-  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
-    const auto a = Clock::now();
-    find_in_block(floes, t);
-    const auto b = Clock::now();
-    evaluate_block(blocks_[t].value, floes, velocities, dt);
-    const auto c = Clock::now();
-    find_evaluate_seconds_[2 * t] = seconds(a, b);
-    find_evaluate_seconds_[2 * t + 1] = seconds(b, c);
-    block_seconds_[t] = seconds(a, c);
+  {
+    const auto first = static_cast<std::size_t>(thread_index()), stride = static_cast<std::size_t>(thread_count());
+    for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
+#pragma omp barrier
+    for (std::size_t t = first; t < nb; t += stride) {
+      const auto a = Clock::now();
+      find_in_block(floes, t);
+      const auto b = Clock::now();
+      evaluate_block(blocks_[t].value, floes, velocities, dt);
+      const auto c = Clock::now();
+      find_evaluate_seconds_[2 * t] = seconds(a, b);
+      find_evaluate_seconds_[2 * t + 1] = seconds(b, c);
+      block_seconds_[t] = seconds(a, c);
+    }
   }
   double find = 0.0, evaluate = 0.0;
   for (std::size_t t = 0; t < nb; ++t) {

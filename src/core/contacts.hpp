@@ -169,6 +169,10 @@ class ContactStage {
   // the neighbour list brought up to date and this step's cuts between the blocks: the
   // number of blocks
   std::size_t prepare_blocks(const FloeArrays& floes);
+  // the axis and the turn since the list's rebuild (ApartPair) of each floe in block t, which
+  // the pairs of every block read: each floe's once a step, not once for each of its pairs
+  // (the threads wait for one another between this and find_in_block)
+  void floes_of_block(const FloeArrays& floes, std::size_t t);
   // block t's candidate pairs filtered and its contacts found
   void find_in_block(const FloeArrays& floes, std::size_t t);
   template <class Velocities>
@@ -241,6 +245,9 @@ class ContactStage {
   };
   std::vector<ApartPair> apart_;
   std::vector<Eigen::Vector4f> rebuild_orientation_;
+  // this step's, per floe (floes_of_block): the axis, and 2 r1 |q - q_0|, m (ApartPair)
+  std::vector<Vec3> axis_;
+  std::vector<double> turned_;
   bool skip_apart_ = true;                          // check_every_pair()
   std::vector<Padded<std::uint64_t>> skipped_;      // per block: pairs_skipped()
   ContactStepStats stats_;
