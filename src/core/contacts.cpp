@@ -66,6 +66,7 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
       neighbours_.listed_count() >= parallel_min_floes ? static_cast<std::size_t>(std::max(1, max_threads())) : 1;
   balance_blocks(nb);
   blocks_.resize(nb);
+  block_sums_.resize(nb);
   block_candidates_.resize(nb);
   if (skipped_.size() < nb) skipped_.resize(nb);
   block_floes_.assign(nb + 1, n);
@@ -487,7 +488,7 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
 void ContactStage::apply_forces(FloeArrays& floes, const std::vector<Vec3>& velocity,
                                 const std::vector<Vec3>& angular_velocity, double dt) {
   evaluate_forces(floes, velocity, angular_velocity, dt);
-  sum_forces(floes);
+  sum_forces(floes, false);
 }
 
 void ContactStage::evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
@@ -496,10 +497,19 @@ void ContactStage::evaluate_forces(const FloeArrays& floes, const std::vector<Ve
 }
 
 template <class Velocities>
-void ContactStage::evaluate_block(std::vector<Active>& block, const FloeArrays& floes, const Velocities& velocities,
-                                  double dt) {
+void ContactStage::evaluate_block(std::size_t t, const FloeArrays& floes, const Velocities& velocities, double dt) {
+  std::vector<Active>& block = blocks_[t].value;
+  BlockSums& sums = block_sums_[t].value;
+  sums.cross.clear();
+  sums.kept = 0;
+  const std::uint32_t end = block_floes_[t + 1];
   std::size_t hint = 0;
-  for (Active& c : block) evaluate_contact(c, floes, velocities, dt, hint);
+  for (std::size_t k = 0; k < block.size(); ++k) {
+    Active& c = block[k];
+    evaluate_contact(c, floes, velocities, dt, hint);
+    if (!c.barrier && c.b >= end) sums.cross.push_back(static_cast<std::uint32_t>(k));
+    if (keeps_record(c)) ++sums.kept;
+  }
 }
 
 template <class Velocities>
@@ -507,12 +517,12 @@ void ContactStage::evaluate_blocks(const FloeArrays& floes, const Velocities& ve
   // each contact's forces on their own, each block on the thread that found it
   const std::size_t nb = blocks_.size();
   if (nb == 1) {
-    evaluate_block(blocks_[0].value, floes, velocities, dt);
+    evaluate_block(0, floes, velocities, dt);
   } else {
 #pragma omp parallel num_threads(static_cast<int>(nb))
     for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
       const auto t0 = std::chrono::steady_clock::now();
-      evaluate_block(blocks_[t].value, floes, velocities, dt);
+      evaluate_block(t, floes, velocities, dt);
       block_seconds_[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
@@ -541,7 +551,7 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
     floes_of_block(floes, 0);
     find_in_block(floes, 0);
     const auto t1 = Clock::now();
-    evaluate_block(blocks_[0].value, floes, velocities, dt);
+    evaluate_block(0, floes, velocities, dt);
     out.find = seconds(t0, t1);
     out.evaluate = seconds(t1, Clock::now());
     return out;
@@ -558,7 +568,7 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
       const auto a = Clock::now();
       find_in_block(floes, t);
       const auto b = Clock::now();
-      evaluate_block(blocks_[t].value, floes, velocities, dt);
+      evaluate_block(t, floes, velocities, dt);
       const auto c = Clock::now();
       find_evaluate_seconds_[2 * t] = seconds(a, b);
       find_evaluate_seconds_[2 * t + 1] = seconds(b, c);
@@ -577,60 +587,141 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
   return out;
 }
 
-void ContactStage::sum_forces(FloeArrays& floes) {
-  // summed into the floes and the step's totals in contact order, as one thread would:
-  // the bits do not depend on the thread count
+void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
+  // Each floe's forces and torques are summed in contact order, as one thread would sum them,
+  // by the thread whose block holds its slot: block t's contacts touch floes of blocks t and
+  // later only (b > a), so a floe of block t takes those of the earlier blocks' contacts that
+  // reach it (their `cross` lists, in order) and then its own block's. The step's totals are
+  // summed in contact order on this thread after, from each contact's three numbers; the bits
+  // do not depend on the thread count
+  const std::size_t nb = blocks_.size();
+  const std::size_t n = floes.size();
+  covered_.resize(n);
+  std::size_t kept = 0;
+  for (std::size_t t = 0; t < nb; ++t) {
+    block_sums_[t].value.first_record = kept;
+    kept += block_sums_[t].value.kept;
+  }
+  next_history_.resize(kept);
+  if (nb == 1 || n < parallel_min_floes) {
+    for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace);
+  } else {
+#pragma omp parallel num_threads(static_cast<int>(nb))
+    for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count()))
+      sum_block(t, floes, replace);
+  }
+  // the totals, in contact order: counts and first maxima from each block in turn (a later
+  // block's maximum counts only where it is larger, as in one pass), sums contact by contact
   stats_ = ContactStepStats{};
-  next_history_.clear();
-  for (const Padded<std::vector<Active>>& block : blocks_)
-    for (const Active& c : block.value) sum_contact(c, floes);
+  for (std::size_t t = 0; t < nb; ++t) {
+    const BlockSums& b = block_sums_[t].value;
+    const ContactStepStats& x = b.stats;
+    stats_.contacts += x.contacts;
+    if (x.interpenetrations > 0 && stats_.interpenetrations == 0) {
+      stats_.cut_a = x.cut_a;
+      stats_.cut_b = x.cut_b;
+    }
+    stats_.interpenetrations += x.interpenetrations;
+    stats_.barrier_overruns += x.barrier_overruns;
+    if (x.barrier_overrun_depth > stats_.barrier_overrun_depth) {
+      stats_.barrier_overrun_depth = x.barrier_overrun_depth;
+      stats_.overrun_floe = x.overrun_floe;
+    }
+    if (x.max_overlap > stats_.max_overlap) {
+      stats_.max_overlap = x.max_overlap;
+      stats_.worst_a = x.worst_a;
+      stats_.worst_b = x.worst_b;
+    }
+    for (double fx : b.barrier_fx) stats_.barrier_force += fx;
+    for (const std::array<double, 3>& e : b.energy) {
+      stats_.elastic_energy += e[0];
+      stats_.friction_loss += e[1];
+      stats_.abs_power += e[2];
+    }
+  }
   history_.swap(next_history_);
 }
 
-void ContactStage::sum_contact(const Active& c, FloeArrays& floes) {
+void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
+  const std::uint32_t first = block_floes_[t], last = block_floes_[t + 1];
+  BlockSums& sums = block_sums_[t].value;
+  if (replace) {
+    std::fill(floes.force.begin() + first, floes.force.begin() + last, Vec3::Zero());
+    std::fill(floes.torque.begin() + first, floes.torque.begin() + last, Vec3::Zero());
+  }
+  std::fill(covered_.begin() + first, covered_.begin() + last, std::uint8_t{0});
+  // more than 45 degrees from the horizontal: one floe lies on the other
+  const double lying = std::sqrt(0.5);
+  // the earlier blocks' contacts on this block's floes
+  for (std::size_t u = 0; u < t; ++u) {
+    const std::vector<Active>& other = blocks_[u].value;
+    for (std::uint32_t k : block_sums_[u].value.cross) {
+      const Active& c = other[k];
+      if (c.b < first || c.b >= last) continue;
+      floes.force[c.b] += c.result.force_on_b;
+      floes.torque[c.b] += c.result.torque_on_b;
+      if (c.result.pressed && c.geometry.normal.z() > lying) covered_[c.b] = 1;
+    }
+  }
+  sums.stats = ContactStepStats{};
+  sums.barrier_fx.clear();
+  sums.energy.resize(blocks_[t].value.size());
+  std::size_t k = 0;
+  ContactRecord* record = next_history_.data() + sums.first_record;
+  for (const Active& c : blocks_[t].value) {
+    const ContactResult& r = c.result;
+    floes.force[c.a] -= r.force_on_b;
+    floes.torque[c.a] -= r.torque_on_a;
+    if (!c.barrier && c.b < last) {
+      floes.force[c.b] += r.force_on_b;
+      floes.torque[c.b] += r.torque_on_b;
+    }
+    if (!c.barrier && r.pressed) {
+      const double nz = c.geometry.normal.z();
+      if (nz < -lying) covered_[c.a] = 1;
+      else if (nz > lying && c.b < last) covered_[c.b] = 1;
+    }
+    sum_contact(c, floes, sums);
+    sums.energy[k++] = {r.elastic_energy, r.friction_loss, r.abs_power};
+    if (keeps_record(c)) *record++ = c.record;
+  }
+}
+
+void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums) const {
   const ContactResult& r = c.result;
-  const ContactRecord& rec = c.record;
-  floes.force[c.a] -= r.force_on_b;
-  floes.torque[c.a] -= r.torque_on_a;
+  ContactStepStats& stats = sums.stats;
   // passing through: core disks that cut each other have no closest direction left to push
   // apart along. Against the barrier the normal stays +x however deep the overlap: a core
   // past the wall is an overrun, counted, and a floe is passing through only once all of it
   // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
   bool through = false;
   if (c.barrier) {
-    stats_.barrier_force += r.force_on_b.x();
+    sums.barrier_fx.push_back(r.force_on_b.x());
     const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
     const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
     const double x = floes.position[c.a].x();
     const double past = x + core_reach - *barrier_x_;
     if (past > 0.0) {
-      ++stats_.barrier_overruns;
-      if (past > stats_.barrier_overrun_depth) {
-        stats_.barrier_overrun_depth = past;
-        stats_.overrun_floe = floes.id[c.a];
+      ++stats.barrier_overruns;
+      if (past > stats.barrier_overrun_depth) {
+        stats.barrier_overrun_depth = past;
+        stats.overrun_floe = floes.id[c.a];
       }
     }
     through = x - core_reach - shape_.r2 >= *barrier_x_;
   } else {
     through = c.geometry.cores_intersect || r.cores_intersect;
-    floes.force[c.b] += r.force_on_b;
-    floes.torque[c.b] += r.torque_on_b;
   }
-  stats_.elastic_energy += r.elastic_energy;
-  stats_.friction_loss += r.friction_loss;
-  stats_.abs_power += r.abs_power;
-  if (r.max_overlap > stats_.max_overlap) {
-    stats_.max_overlap = r.max_overlap;
-    stats_.worst_a = floes.id[c.a];
-    stats_.worst_b = c.barrier ? barrier_id : floes.id[c.b];
+  if (r.max_overlap > stats.max_overlap) {
+    stats.max_overlap = r.max_overlap;
+    stats.worst_a = floes.id[c.a];
+    stats.worst_b = c.barrier ? barrier_id : floes.id[c.b];
   }
-  if (through && stats_.interpenetrations++ == 0) {
-    stats_.cut_a = floes.id[c.a];
-    stats_.cut_b = c.barrier ? barrier_id : floes.id[c.b];
+  if (through && stats.interpenetrations++ == 0) {
+    stats.cut_a = floes.id[c.a];
+    stats.cut_b = c.barrier ? barrier_id : floes.id[c.b];
   }
-  if (r.pressed) ++stats_.contacts;
-  // a pair in reach that presses nowhere and keeps no spring leaves no record
-  if (r.pressed || rec.tangential.squaredNorm() > 0.0) next_history_.push_back(rec);
+  if (r.pressed) ++stats.contacts;
 }
 
 void ContactStage::floes_reordered(const std::vector<std::uint32_t>& old_keys, const std::vector<std::uint32_t>& order) {
@@ -668,13 +759,8 @@ void ContactStage::floes_reordered(const std::vector<std::uint32_t>& old_keys, c
 }
 
 void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
-  // more than 45 degrees from the horizontal: one floe lies on the other
-  for_each_contact([&](const Active& c) {
-    if (c.barrier || !c.result.pressed) return;
-    const double nz = c.geometry.normal.z();
-    if (nz > std::sqrt(0.5)) covered[c.b] = 1;
-    else if (nz < -std::sqrt(0.5)) covered[c.a] = 1;
-  });
+  const std::size_t n = std::min(covered.size(), covered_.size());
+  for (std::size_t i = 0; i < n; ++i) covered[i] |= covered_[i];
 }
 
 ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
@@ -687,10 +773,10 @@ ContactStage::DampingLoss ContactStage::damping_loss(const VelocityPredictor& ki
 
 template <class Velocities>
 ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& velocities, double dt) const {
-  // the dashpots' loss rate is minus the power of their forces and torques on the floes
-  DampingLoss loss;
+  // the dashpots' loss rate is minus the power of their forces and torques on the floes; each
+  // contact's two terms, and their sums in contact order
   const double h = 0.5 * dt;
-  for_each_contact([&](const Active& c) {
+  auto terms = [&](const Active& c) {
     const ContactResult& r = c.result;
     Vec3 va, wa;
     velocities(c.a, va, wa);
@@ -700,9 +786,31 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
       velocities(c.b, vb, wb);
       rate -= r.damping_on_b.dot(vb) + r.damping_torque_b.dot(wb);
     }
-    loss.now += h * 0.5 * (r.damping_step_loss + rate);
-    loss.later += h * 0.5 * (3.0 * rate - r.damping_step_loss);
-  });
+    return std::array<double, 2>{h * 0.5 * (r.damping_step_loss + rate), h * 0.5 * (3.0 * rate - r.damping_step_loss)};
+  };
+  DampingLoss loss;
+  const std::size_t nb = blocks_.size();
+  if (nb <= 1) {
+    for_each_contact([&](const Active& c) {
+      const std::array<double, 2> x = terms(c);
+      loss.now += x[0];
+      loss.later += x[1];
+    });
+    return loss;
+  }
+  // on the threads that found the contacts, whose caches hold them and their floes
+#pragma omp parallel num_threads(static_cast<int>(nb))
+  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
+    const std::vector<Active>& block = blocks_[t].value;
+    std::vector<std::array<double, 2>>& out = block_sums_[t].value.damping;
+    out.resize(block.size());
+    for (std::size_t k = 0; k < block.size(); ++k) out[k] = terms(block[k]);
+  }
+  for (std::size_t t = 0; t < nb; ++t)
+    for (const std::array<double, 2>& x : block_sums_[t].value.damping) {
+      loss.now += x[0];
+      loss.later += x[1];
+    }
   return loss;
 }
 

@@ -81,7 +81,10 @@ class ContactStage {
   // history
   void evaluate_forces(const FloeArrays& floes, const std::vector<Vec3>& velocity,
                        const std::vector<Vec3>& angular_velocity, double dt);
-  void sum_forces(FloeArrays& floes);
+  // replace: each floe's force and torque set to its contacts' sum instead of added to what
+  // it holds (each thread clears its own floes: a whole-array clear before would move every
+  // floe's line to the clearing thread's cache and back)
+  void sum_forces(FloeArrays& floes, bool replace = false);
   // find_contacts then evaluate_forces, the two in one pass of the threads: each finds its
   // block's contacts and evaluates them while they are in its cache, with one wait for the
   // slower thread instead of two. The velocities must be ready before: the arrays filled
@@ -122,7 +125,8 @@ class ContactStage {
   DampingLoss damping_loss(const VelocityPredictor& kicked, double dt) const;
 
   // covered[i] = 1 for each floe with another floe pressed under it (a contact whose normal
-  // points mostly up from the other floe to it): the interior of a pile gets no drag
+  // points mostly up from the other floe to it) at the last sum_forces: the interior of a pile
+  // gets no drag
   void mark_covered(std::vector<std::uint8_t>& covered) const;
 
   const ContactStepStats& stats() const { return stats_; }
@@ -175,17 +179,35 @@ class ContactStage {
   void floes_of_block(const FloeArrays& floes, std::size_t t);
   // block t's candidate pairs filtered and its contacts found
   void find_in_block(const FloeArrays& floes, std::size_t t);
+  // block t's contacts evaluated, and its contacts with floes of later blocks listed
   template <class Velocities>
-  void evaluate_block(std::vector<Active>& block, const FloeArrays& floes, const Velocities& velocities, double dt);
+  void evaluate_block(std::size_t t, const FloeArrays& floes, const Velocities& velocities, double dt);
   // the contacts of floes [first, last), whose candidate pairs (in order) are given, into out,
   // in slot order
   void find_block(const FloeArrays& floes, std::uint32_t first, std::uint32_t last,
                   const std::vector<CandidatePair>& candidates, std::vector<Active>& out, std::uint64_t& skipped);
   // the cuts between nb blocks, from the last step's times
   void balance_blocks(std::size_t nb);
-  // contact c's forces and torques into the floes, its numbers into stats_, its record (if it
-  // keeps one) onto next_history_
-  void sum_contact(const Active& c, FloeArrays& floes);
+  // what sum_forces keeps of each block between its parallel part and the totals
+  struct BlockSums {
+    std::vector<std::uint32_t> cross;  // its contacts (places in the block) with b in a later block
+    std::size_t kept = 0;              // records it keeps (evaluate_block)
+    std::size_t first_record = 0;      // where they go in next_history_
+    // its contacts' counts and maxima, the first of each kept (the energy sums stay zero)
+    ContactStepStats stats;
+    std::vector<double> barrier_fx;              // N, its barrier contacts' x-forces, in order
+    std::vector<std::array<double, 3>> energy;   // each contact's elastic energy, friction loss, |power|
+    // each contact's terms of DampingLoss (damping_loss_at, which is const: scratch)
+    mutable std::vector<std::array<double, 2>> damping;
+  };
+  // a pair in reach that presses nowhere and keeps no spring leaves no record
+  static bool keeps_record(const Active& c) { return c.result.pressed || c.record.tangential.squaredNorm() > 0.0; }
+  // block t's floes: forces and torques (cleared first where `replace`) from the earlier
+  // blocks' contacts that reach them and from its own, and covered_; its records into
+  // next_history_ and its numbers into block_sums_[t]
+  void sum_block(std::size_t t, FloeArrays& floes, bool replace);
+  // contact c's counts and maxima into sums.stats, and its barrier force
+  void sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums) const;
   // damping_loss with velocities(i, v, w) giving floe i's velocities
   template <class Velocities>
   DampingLoss damping_loss_at(const Velocities& velocities, double dt) const;
@@ -210,6 +232,8 @@ class ContactStage {
   // and handing contacts out in chunks to whichever thread came free moved most of them
   // across twice a step.
   std::vector<Padded<std::vector<Active>>> blocks_;
+  std::vector<Padded<BlockSums>> block_sums_;
+  std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (mark_covered)
   std::vector<std::uint32_t> block_floes_;
   std::vector<Padded<std::vector<CandidatePair>>> block_candidates_;
   std::vector<double> block_share_;    // the cuts, as shares of the floes (nb + 1)

@@ -221,7 +221,8 @@ void World::compute_forces() {
   // The whole-array pass comes first: the contacts are evaluated as they are found
   if (predict_all_) predict_velocities();
   find_and_evaluate_contacts();
-  clear_forces();
+  // (the contacts' sum clears each floe's forces first, on the thread that sums them)
+  if (!contacts_) clear_forces();
   sum_contacts();
   apply_effects();
 }
@@ -353,7 +354,7 @@ void World::find_and_evaluate_contacts() {
 void World::sum_contacts() {
   if (!contacts_) return;
   const auto t0 = Clock::now();
-  contacts_->sum_forces(floes_);
+  contacts_->sum_forces(floes_, true);
   times_.contact_forces += seconds_since(t0);
 }
 

@@ -393,6 +393,36 @@ TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoo
   }
 }
 
+// Tilted, spinning disks in two layers that press on each other (the upper layer lies on the
+// lower: covered), with velocities to evaluate them at, and the paper's law with friction
+struct PressedLayers {
+  FloeArrays floes;
+  std::vector<Vec3> v, w;
+};
+PressedLayers pressed_layers() {
+  PressedLayers p;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 8; ++j) {
+        const double k = 20 * j + i + 300 * layer;
+        const Vec3 axis = Vec3(0.05 * std::sin(2.1 * k), 0.05 * std::cos(0.7 * k), 1.0).normalized();
+        p.floes.push_back(static_cast<std::uint32_t>(p.floes.size()),
+                          Vec3(0.5 + 0.985 * (i + 0.5 * layer), 0.985 * (j + 0.5 * layer), 0.16 * layer),
+                          Quat::FromTwoVectors(Vec3::UnitZ(), axis), Vec3::Zero(), Vec3::Zero(), false);
+        p.v.emplace_back(0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.02 * std::sin(0.4 * k));
+        p.w.emplace_back(0.3 * std::cos(k), 0.2 * std::sin(k), 0.5);
+      }
+  return p;
+}
+ContactLaw pressed_layers_law() {
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  law.stiffness_t = 100e3;
+  law.friction = 0.35;
+  law.damping_ratio = 0.4;
+  return law;
+}
+
 TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
   // The stepping code finds each block's contacts and evaluates them in one pass of the
   // threads; the stage's two calls, one after the other, must give the same forces, torques,
@@ -400,24 +430,12 @@ TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
   // that press on each other, a barrier through the first column, two steps (the second reads
   // the first's history)
   const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
-  ContactLaw law;
-  law.stiffness_n = 167e3;
-  law.stiffness_t = 100e3;
-  law.friction = 0.35;
-  law.damping_ratio = 0.4;
+  const ContactLaw law = pressed_layers_law();
   const MassModel mass{shape.mass, shape.mass, shape.inertia};
-  FloeArrays f;
-  std::vector<Vec3> v, w;
-  for (int layer = 0; layer < 2; ++layer)
-    for (int i = 0; i < 20; ++i)
-      for (int j = 0; j < 8; ++j) {
-        const double k = 20 * j + i + 300 * layer;
-        const Vec3 axis = Vec3(0.05 * std::sin(2.1 * k), 0.05 * std::cos(0.7 * k), 1.0).normalized();
-        f.push_back(static_cast<std::uint32_t>(f.size()), Vec3(0.5 + 0.985 * (i + 0.5 * layer), 0.985 * (j + 0.5 * layer), 0.16 * layer),
-                    Quat::FromTwoVectors(Vec3::UnitZ(), axis), Vec3::Zero(), Vec3::Zero(), false);
-        v.emplace_back(0.05 * std::sin(k), 0.05 * std::cos(1.3 * k), 0.02 * std::sin(0.4 * k));
-        w.emplace_back(0.3 * std::cos(k), 0.2 * std::sin(k), 0.5);
-      }
+  const PressedLayers layers = pressed_layers();
+  const FloeArrays& f = layers.floes;
+  const std::vector<Vec3>& v = layers.v;
+  const std::vector<Vec3>& w = layers.w;
   const double face_cos = std::cos(8.0 * std::acos(-1.0) / 180.0);
   for (int threads : {1, 2, 3}) {
 #ifdef _OPENMP
@@ -456,6 +474,99 @@ TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
 #ifdef _OPENMP
     omp_set_num_threads(before);
 #endif
+  }
+}
+
+TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
+  // The sum runs on the threads: each sums the floes of its own block, from the earlier
+  // blocks' contacts that reach them and then its own, and the totals are summed in contact
+  // order after. On 2, 3 and 7 threads, every force, torque, total, maximum, record, covered
+  // floe and damping loss must be those of one thread, over two steps (the second reads the
+  // first's history), with the floes' forces replaced or added to
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  const MassModel mass{shape.mass, shape.mass, shape.inertia};
+  const PressedLayers layers = pressed_layers();
+  const double face_cos = std::cos(8.0 * std::acos(-1.0) / 180.0);
+  struct Sums {
+    FloeArrays floes;
+    std::vector<ContactStepStats> stats;
+    std::vector<std::vector<ContactRecord>> history;
+    std::vector<std::vector<std::uint8_t>> covered;
+    std::vector<ContactStage::DampingLoss> damping;
+  };
+  auto run = [&](int threads) {
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#endif
+    ContactStage stage(pressed_layers_law(), shape, mass, 7.88, 0.9, face_cos);
+    Sums out{layers.floes, {}, {}, {}, {}};
+    out.floes.velocity = layers.v;
+    out.floes.angular_velocity = layers.w;
+    for (std::size_t i = 0; i < out.floes.size(); ++i) out.floes.force[i] = Vec3(1.0, 2.0, 3.0);
+    for (int step = 0; step < 2; ++step) {
+      stage.find_and_evaluate(out.floes, layers.v, layers.w, 1e-3);
+      stage.sum_forces(out.floes, step == 1);
+      out.stats.push_back(stage.stats());
+      out.history.push_back(stage.history());
+      std::vector<std::uint8_t> covered(out.floes.size(), 0);
+      stage.mark_covered(covered);
+      out.covered.push_back(covered);
+      out.damping.push_back(stage.damping_loss(out.floes, 1e-3));
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(before);
+#endif
+    return out;
+  };
+  const Sums one = run(1);
+  // the upper layer lies on the lower: covered, and no lower floe is
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < one.covered[1].size(); ++i) {
+    if (one.covered[1][i]) ++covered;
+    EXPECT_EQ(one.covered[1][i] != 0, i >= 160) << "floe " << i;
+  }
+  EXPECT_GT(covered, 100u);
+  ASSERT_GT(one.stats[1].contacts, 2 * parallel_min_floes);
+  ASSERT_GT(one.stats[1].barrier_force, 0.0);
+  ASSERT_GT(one.damping[1].now, 0.0);
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: one thread only";
+#endif
+  for (int threads : {2, 3, 7}) {
+    const Sums other = run(threads);
+    for (std::size_t i = 0; i < one.floes.size(); ++i) {
+      ASSERT_EQ(other.floes.force[i], one.floes.force[i]) << "floe " << i << ", " << threads << " threads";
+      ASSERT_EQ(other.floes.torque[i], one.floes.torque[i]) << "floe " << i << ", " << threads << " threads";
+    }
+    for (int step = 0; step < 2; ++step) {
+      const ContactStepStats& x = other.stats[step];
+      const ContactStepStats& y = one.stats[step];
+      const std::string where = std::to_string(threads) + " threads, step " + std::to_string(step);
+      EXPECT_EQ(x.contacts, y.contacts) << where;
+      EXPECT_EQ(x.barrier_force, y.barrier_force) << where;
+      EXPECT_EQ(x.elastic_energy, y.elastic_energy) << where;
+      EXPECT_EQ(x.friction_loss, y.friction_loss) << where;
+      EXPECT_EQ(x.abs_power, y.abs_power) << where;
+      EXPECT_EQ(x.interpenetrations, y.interpenetrations) << where;
+      EXPECT_EQ(x.barrier_overruns, y.barrier_overruns) << where;
+      EXPECT_EQ(x.barrier_overrun_depth, y.barrier_overrun_depth) << where;
+      EXPECT_EQ(x.overrun_floe, y.overrun_floe) << where;
+      EXPECT_EQ(x.max_overlap, y.max_overlap) << where;
+      EXPECT_EQ(x.worst_a, y.worst_a) << where;
+      EXPECT_EQ(x.worst_b, y.worst_b) << where;
+      EXPECT_EQ(other.covered[step], one.covered[step]) << where;
+      EXPECT_EQ(other.damping[step].now, one.damping[step].now) << where;
+      EXPECT_EQ(other.damping[step].later, one.damping[step].later) << where;
+      ASSERT_EQ(other.history[step].size(), one.history[step].size()) << where;
+      for (std::size_t k = 0; k < one.history[step].size(); ++k) {
+        const ContactRecord& a = other.history[step][k];
+        const ContactRecord& b = one.history[step][k];
+        EXPECT_TRUE(a.key_a == b.key_a && a.key_b == b.key_b && a.touching == b.touching &&
+                    a.tangential == b.tangential && a.twist == b.twist)
+            << "record " << k << ", " << where;
+      }
+    }
   }
 }
 
