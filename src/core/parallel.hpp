@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -66,6 +67,25 @@ inline bool parallel_loop(std::size_t n) { return n >= parallel_min_floes && max
       for (std::size_t i = 0; i < pancake_count_; ++i) __VA_ARGS__     \
     }                                                                  \
   } while (false)
+
+// the sum over i < n of term(i), in order from i = 0: the same bits as a plain loop's sum.
+// Where the loop is parallel the terms are computed on the threads, each for the floes its
+// static block holds, and only they (8 bytes a floe) come to this thread to be summed: a
+// whole-array pass here would move each floe's lines from the other core's cache and back
+template <class Term>
+double ordered_sum(std::size_t n, std::vector<double>& terms, const Term& term) {
+  double sum = 0.0;
+  if (!parallel_loop(n)) {
+    for (std::size_t i = 0; i < n; ++i) sum += term(i);
+    return sum;
+  }
+  terms.resize(n);
+  double* t = terms.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) t[i] = term(i);
+  for (std::size_t i = 0; i < n; ++i) sum += t[i];
+  return sum;
+}
 
 // PANCAKE_FOR_EACH_INDEX whose BODY also ORs into the std::uint64_t `bits` (the caller's),
 // which the threads' parts are ORed into at the end (an OpenMP reduction). (The first

@@ -254,8 +254,11 @@ void World::apply_boundaries() {
   const auto t0 = Clock::now();
   // periodic seam in y
   const double w = scene_.domain.width;
-  for (auto& p : floes_.position)
-    if (p.y() < 0.0 || p.y() >= w) p.y() = wrap_periodic(p.y(), w);
+  Vec3* position = floes_.position.data();
+  PANCAKE_FOR_EACH_INDEX(parallel_loop(floes_.size()), i, floes_.size(), {
+    double& y = position[i].y();
+    if (y < 0.0 || y >= w) y = wrap_periodic(y, w);
+  });
   // outflow and inflow at x = 0, a few times a second: floes drift far less than a diameter
   // in between
   if (inflow_ && time_ + dt_.chosen >= next_inflow_) {

@@ -494,10 +494,14 @@ Buoyancy::Buoyancy(const WaterConfig& water, const FloeShape& shape, const Wave&
 
 void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
   const std::size_t n = floes.size();
-  force_.assign(n, Vec3::Zero());
-  moment_.assign(n, Vec3::Zero());
+  // (each floe's set in the loop, on its thread: zero where the effect skips it)
+  force_.resize(n);
+  moment_.resize(n);
   PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
-    if (floes.fixed[i]) continue;
+    if (floes.fixed[i]) {
+      force_[i] = moment_[i] = Vec3::Zero();
+      continue;
+    }
     const ForceMoment fm =
         ctx.surface ? buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], (*ctx.surface)[i], density_, g_)
                     : buoyancy_tangent_plane(*evaluator_, floes.position[i], floes.orientation[i], wave_, ctx.time, density_, g_);
@@ -509,10 +513,9 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
 }
 
 double Buoyancy::power(const FloeArrays& floes) const {
-  double p = 0.0;
-  for (std::size_t i = 0; i < force_.size() && i < floes.size(); ++i)
-    p += force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
-  return p;
+  return ordered_sum(std::min(force_.size(), floes.size()), terms_, [&](std::size_t i) {
+    return force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
+  });
 }
 
 }  // namespace pancake

@@ -28,8 +28,9 @@ Drag::Drag(const DragConfig& drag, double water_density, const FloeShape& shape,
 
 void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   const std::size_t n = floes.size();
-  force_.assign(n, Vec3::Zero());
-  moment_.assign(n, Vec3::Zero());
+  // (each floe's set in the loop, on its thread: zero where the effect skips it)
+  force_.resize(n);
+  moment_.resize(n);
   const double r1 = shape_.r1, r2 = shape_.r2, radius = shape_.outer_radius();
   const double half_rho = 0.5 * density_;
   const double k_inplane = half_rho * drag_.rotation_inplane * inplane_face_moment(radius);
@@ -41,6 +42,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
   for (std::size_t i = 0; i < n; ++i) {
     // a floe with another pressed under it is inside a pile, shielded from the water (unless
     // drag.interior = "wetted")
+    force_[i] = moment_[i] = Vec3::Zero();
     if (floes.fixed[i] || (drag_.interior == PileDrag::shielded && (*ctx.covered)[i])) continue;
     const Vec3& x = floes.position[i];
     const Quat& q = floes.orientation[i];
@@ -68,10 +70,9 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
 }
 
 double Drag::power(const FloeArrays& floes) const {
-  double p = 0.0;
-  for (std::size_t i = 0; i < force_.size() && i < floes.size(); ++i)
-    p += force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
-  return p;
+  return ordered_sum(std::min(force_.size(), floes.size()), terms_, [&](std::size_t i) {
+    return force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
+  });
 }
 
 }  // namespace pancake
