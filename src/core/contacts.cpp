@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "core/face_contact.hpp"
 #include "core/parallel.hpp"
@@ -596,19 +597,26 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
   // do not depend on the thread count
   const std::size_t nb = blocks_.size();
   const std::size_t n = floes.size();
-  covered_.resize(n);
+  covered_.resize(track_covered_ ? n : 0);
   std::size_t kept = 0;
   for (std::size_t t = 0; t < nb; ++t) {
     block_sums_[t].value.first_record = kept;
     kept += block_sums_[t].value.kept;
   }
   next_history_.resize(kept);
-  if (nb == 1 || n < parallel_min_floes) {
-    for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace);
+  if (nb == 1) {
+    // one block: its own sums are the totals, in contact order
+    sum_block(0, floes, replace, false);
+    stats_ = block_sums_[0].value.stats;
+    history_.swap(next_history_);
+    return;
+  }
+  if (n < parallel_min_floes) {
+    for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace, true);
   } else {
 #pragma omp parallel num_threads(static_cast<int>(nb))
     for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count()))
-      sum_block(t, floes, replace);
+      sum_block(t, floes, replace, true);
   }
   // the totals, in contact order: counts and first maxima from each block in turn (a later
   // block's maximum counts only where it is larger, as in one pass), sums contact by contact
@@ -642,14 +650,16 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
   history_.swap(next_history_);
 }
 
-void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
+void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, bool keep_terms) {
   const std::uint32_t first = block_floes_[t], last = block_floes_[t + 1];
   BlockSums& sums = block_sums_[t].value;
   if (replace) {
-    std::fill(floes.force.begin() + first, floes.force.begin() + last, Vec3::Zero());
-    std::fill(floes.torque.begin() + first, floes.torque.begin() + last, Vec3::Zero());
+    // all bits zero is 0.0: the block's stretch of each array at once (World::clear_forces)
+    std::memset(static_cast<void*>(floes.force.data() + first), 0, (last - first) * sizeof(Vec3));
+    std::memset(static_cast<void*>(floes.torque.data() + first), 0, (last - first) * sizeof(Vec3));
   }
-  std::fill(covered_.begin() + first, covered_.begin() + last, std::uint8_t{0});
+  const bool covering = track_covered_;
+  if (covering) std::fill(covered_.begin() + first, covered_.begin() + last, std::uint8_t{0});
   // more than 45 degrees from the horizontal: one floe lies on the other
   const double lying = std::sqrt(0.5);
   // the earlier blocks' contacts on this block's floes
@@ -660,12 +670,12 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
       if (c.b < first || c.b >= last) continue;
       floes.force[c.b] += c.result.force_on_b;
       floes.torque[c.b] += c.result.torque_on_b;
-      if (c.result.pressed && c.geometry.normal.z() > lying) covered_[c.b] = 1;
+      if (covering && c.result.pressed && c.geometry.normal.z() > lying) covered_[c.b] = 1;
     }
   }
   sums.stats = ContactStepStats{};
   sums.barrier_fx.clear();
-  sums.energy.resize(blocks_[t].value.size());
+  sums.energy.resize(keep_terms ? blocks_[t].value.size() : 0);
   std::size_t k = 0;
   ContactRecord* record = next_history_.data() + sums.first_record;
   for (const Active& c : blocks_[t].value) {
@@ -676,13 +686,19 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
       floes.force[c.b] += r.force_on_b;
       floes.torque[c.b] += r.torque_on_b;
     }
-    if (!c.barrier && r.pressed) {
+    if (covering && !c.barrier && r.pressed) {
       const double nz = c.geometry.normal.z();
       if (nz < -lying) covered_[c.a] = 1;
       else if (nz > lying && c.b < last) covered_[c.b] = 1;
     }
     sum_contact(c, floes, sums);
-    sums.energy[k++] = {r.elastic_energy, r.friction_loss, r.abs_power};
+    if (keep_terms) {
+      sums.energy[k++] = {r.elastic_energy, r.friction_loss, r.abs_power};
+    } else {
+      sums.stats.elastic_energy += r.elastic_energy;
+      sums.stats.friction_loss += r.friction_loss;
+      sums.stats.abs_power += r.abs_power;
+    }
     if (keeps_record(c)) *record++ = c.record;
   }
 }
@@ -697,6 +713,7 @@ void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSu
   bool through = false;
   if (c.barrier) {
     sums.barrier_fx.push_back(r.force_on_b.x());
+    sums.stats.barrier_force += r.force_on_b.x();
     const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
     const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
     const double x = floes.position[c.a].x();
@@ -776,7 +793,8 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
   // the dashpots' loss rate is minus the power of their forces and torques on the floes; each
   // contact's two terms, and their sums in contact order
   const double h = 0.5 * dt;
-  auto terms = [&](const Active& c) {
+  // (inlined: called from the loops' own lambdas, it was not)
+  auto terms = [&](const Active& c) __attribute__((always_inline)) {
     const ContactResult& r = c.result;
     Vec3 va, wa;
     velocities(c.a, va, wa);

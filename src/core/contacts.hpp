@@ -128,6 +128,9 @@ class ContactStage {
   // points mostly up from the other floe to it) at the last sum_forces: the interior of a pile
   // gets no drag
   void mark_covered(std::vector<std::uint8_t>& covered) const;
+  // whether sum_forces finds the covered floes (on by default; a world whose effects do not
+  // ask turns it off)
+  void track_covered(bool on) { track_covered_ = on; }
 
   const ContactStepStats& stats() const { return stats_; }
   const std::vector<ContactRecord>& history() const { return history_; }
@@ -193,7 +196,8 @@ class ContactStage {
     std::vector<std::uint32_t> cross;  // its contacts (places in the block) with b in a later block
     std::size_t kept = 0;              // records it keeps (evaluate_block)
     std::size_t first_record = 0;      // where they go in next_history_
-    // its contacts' counts and maxima, the first of each kept (the energy sums stay zero)
+    // its contacts' counts and maxima, the first of each kept, and its sums in order (the
+    // energies' only without keep_terms)
     ContactStepStats stats;
     std::vector<double> barrier_fx;              // N, its barrier contacts' x-forces, in order
     std::vector<std::array<double, 3>> energy;   // each contact's elastic energy, friction loss, |power|
@@ -204,8 +208,9 @@ class ContactStage {
   static bool keeps_record(const Active& c) { return c.result.pressed || c.record.tangential.squaredNorm() > 0.0; }
   // block t's floes: forces and torques (cleared first where `replace`) from the earlier
   // blocks' contacts that reach them and from its own, and covered_; its records into
-  // next_history_ and its numbers into block_sums_[t]
-  void sum_block(std::size_t t, FloeArrays& floes, bool replace);
+  // next_history_ and its numbers into block_sums_[t], with each contact's energy terms where
+  // keep_terms (for the totals over several blocks), else their sums
+  void sum_block(std::size_t t, FloeArrays& floes, bool replace, bool keep_terms);
   // contact c's counts and maxima into sums.stats, and its barrier force
   void sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums) const;
   // damping_loss with velocities(i, v, w) giving floe i's velocities
@@ -234,6 +239,7 @@ class ContactStage {
   std::vector<Padded<std::vector<Active>>> blocks_;
   std::vector<Padded<BlockSums>> block_sums_;
   std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (mark_covered)
+  bool track_covered_ = true;
   std::vector<std::uint32_t> block_floes_;
   std::vector<Padded<std::vector<CandidatePair>>> block_candidates_;
   std::vector<double> block_share_;    // the cuts, as shares of the floes (nb + 1)

@@ -165,6 +165,8 @@ World::World(const Scene& scene)
   }
   if (scene.drag) effects_.push_back(std::make_unique<Drag>(*scene.drag, scene.water->density, shape_, wave_));
   for (const auto& e : effects_) predict_all_ = predict_all_ || e->needs_velocities();
+  // the floes covered by others are the effects' to read (apply_effects)
+  if (contacts_) contacts_->track_covered(!effects_.empty());
   // a sphere's kick is the velocity predictor's (its damping loss can come from the forces),
   // and only effects booked by their power read the velocities after the kick
   kicks_can_run_on_ = mass_.isotropic();
