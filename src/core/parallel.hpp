@@ -71,14 +71,20 @@ inline bool parallel_loop(std::size_t n) { return n >= parallel_min_floes && max
 // the sum over i < n of term(i), in order from i = 0: the same bits as a plain loop's sum.
 // Where the loop is parallel the terms are computed on the threads, each for the floes its
 // static block holds, and only they (8 bytes a floe) come to this thread to be summed: a
-// whole-array pass here would move each floe's lines from the other core's cache and back
+// whole-array pass here would move each floe's lines from the other core's cache and back.
+// The terms go to one scratch array per calling thread, whoever calls
+inline std::vector<double>& ordered_sum_terms() {
+  thread_local std::vector<double> terms;
+  return terms;
+}
 template <class Term>
-double ordered_sum(std::size_t n, std::vector<double>& terms, const Term& term) {
+double ordered_sum(std::size_t n, const Term& term) {
   double sum = 0.0;
   if (!parallel_loop(n)) {
     for (std::size_t i = 0; i < n; ++i) sum += term(i);
     return sum;
   }
+  std::vector<double>& terms = ordered_sum_terms();
   terms.resize(n);
   double* t = terms.data();
 #pragma omp parallel for schedule(static)

@@ -25,7 +25,6 @@ TEST(OrderedSum, HasThePlainLoopsBitsOnAnyThreadCount) {
   double pairwise = 0.0;
   for (std::size_t i = 0; i < n; i += 2) pairwise += x[i] + x[i + 1];
   ASSERT_NE(pairwise, plain);  // the terms do tell orders apart
-  std::vector<double> scratch;
   for (int threads : {1, 2, 3, 7}) {
 #ifdef _OPENMP
     const int before = omp_get_max_threads();
@@ -33,12 +32,12 @@ TEST(OrderedSum, HasThePlainLoopsBitsOnAnyThreadCount) {
 #else
     if (threads > 1) continue;
 #endif
-    EXPECT_EQ(ordered_sum(n, scratch, [&](std::size_t i) { return x[i]; }), plain) << threads << " threads";
+    EXPECT_EQ(ordered_sum(n, [&](std::size_t i) { return x[i]; }), plain) << threads << " threads";
     // below the parallel size, and none
-    EXPECT_EQ(ordered_sum(100, scratch, [&](std::size_t i) { return x[i]; }),
+    EXPECT_EQ(ordered_sum(100, [&](std::size_t i) { return x[i]; }),
               [&] { double s = 0.0; for (std::size_t i = 0; i < 100; ++i) s += x[i]; return s; }())
         << threads << " threads";
-    EXPECT_EQ(ordered_sum(0, scratch, [&](std::size_t i) { return x[i]; }), 0.0);
+    EXPECT_EQ(ordered_sum(0, [&](std::size_t i) { return x[i]; }), 0.0);
 #ifdef _OPENMP
     omp_set_num_threads(before);
 #endif

@@ -105,7 +105,6 @@ class Buoyancy final : public Effect {
   Wave wave_;
   std::unique_ptr<BuoyancyEvaluator> evaluator_;
   std::vector<Vec3> force_, moment_;  // of the last apply, per floe
-  mutable std::vector<double> terms_;  // power's, per floe (ordered_sum)
 };
 
 }  // namespace pancake

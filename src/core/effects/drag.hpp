@@ -27,7 +27,6 @@ class Drag final : public Effect {
   FloeShape shape_;
   Wave wave_;
   std::vector<Vec3> force_, moment_;  // of the last apply, per floe
-  mutable std::vector<double> terms_;  // power's, per floe (ordered_sum)
 };
 
 }  // namespace pancake

@@ -1,8 +1,6 @@
 // Gravity: -m g along z on the true mass (added mass does not weigh).
 #pragma once
 
-#include <vector>
-
 #include "core/effects/effect.hpp"
 
 namespace pancake {
@@ -18,7 +16,6 @@ class Gravity final : public Effect {
 
  private:
   double g_;  // m/s^2
-  mutable std::vector<double> terms_;  // potential_energy's, per floe (ordered_sum)
 };
 
 }  // namespace pancake
