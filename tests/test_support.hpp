@@ -6,7 +6,44 @@
 #include <utility>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace pancake::testing {
+
+// the OpenMP thread count for a scope, put back at its end (header-only, so that it is
+// compiled with the test's own OpenMP flags). Built without OpenMP there is one thread:
+// runs(n) says whether n threads can be had
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int n) {
+#ifdef _OPENMP
+    omp_set_num_threads(n);
+#else
+    (void)n;
+#endif
+  }
+  ~ScopedThreads() {
+#ifdef _OPENMP
+    omp_set_num_threads(before_);
+#endif
+  }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+  static bool runs(int n) {
+#ifdef _OPENMP
+    return n >= 1;
+#else
+    return n == 1;
+#endif
+  }
+
+ private:
+#ifdef _OPENMP
+  int before_ = omp_get_max_threads();
+#endif
+};
 
 // a fresh, empty folder under the system temp dir, removed when the object dies
 class TempDir {

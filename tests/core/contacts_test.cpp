@@ -11,6 +11,7 @@
 #include <functional>
 #include <numbers>
 #include <optional>
+#include <tuple>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -18,6 +19,7 @@
 
 #include "core/parallel.hpp"
 #include "scene_builders.hpp"
+#include "test_support.hpp"
 
 namespace pancake {
 namespace {
@@ -25,6 +27,7 @@ namespace {
 using testing::contact_scene;
 using testing::floe_at;
 using testing::run_until;
+using testing::ScopedThreads;
 
 const FloeShape paper = make_floe_shape(1.0, 0.167, 900.0);
 
@@ -438,12 +441,8 @@ TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
   const std::vector<Vec3>& w = layers.w;
   const double face_cos = std::cos(8.0 * std::acos(-1.0) / 180.0);
   for (int threads : {1, 2, 3}) {
-#ifdef _OPENMP
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
-#else
-    if (threads > 1) continue;
-#endif
+    if (!ScopedThreads::runs(threads)) continue;
+    const ScopedThreads use(threads);
     ContactStage two(law, shape, mass, 7.88, 0.9, face_cos), one(law, shape, mass, 7.88, 0.9, face_cos);
     FloeArrays a = f, b = f;
     for (int step = 0; step < 2; ++step) {
@@ -471,9 +470,6 @@ TEST(ContactBlocks, FindingAndEvaluatingInOnePassGivesTheTwoPassesBits) {
         EXPECT_EQ(two.history()[k].tangential, one.history()[k].tangential) << "record " << k;
     }
     EXPECT_GT(two.stats().barrier_force, 0.0);
-#ifdef _OPENMP
-    omp_set_num_threads(before);
-#endif
   }
 }
 
@@ -495,10 +491,7 @@ TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
     std::vector<ContactStage::DampingLoss> damping;
   };
   auto run = [&](int threads) {
-#ifdef _OPENMP
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
-#endif
+    const ScopedThreads use(threads);
     ContactStage stage(pressed_layers_law(), shape, mass, 7.88, 0.9, face_cos);
     Sums out{layers.floes, {}, {}, {}, {}};
     out.floes.velocity = layers.v;
@@ -514,9 +507,6 @@ TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
       out.covered.push_back(covered);
       out.damping.push_back(stage.damping_loss(out.floes, 1e-3));
     }
-#ifdef _OPENMP
-    omp_set_num_threads(before);
-#endif
     return out;
   };
   const Sums one = run(1);
@@ -530,9 +520,7 @@ TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
   ASSERT_GT(one.stats[1].contacts, 2 * parallel_min_floes);
   ASSERT_GT(one.stats[1].barrier_force, 0.0);
   ASSERT_GT(one.damping[1].now, 0.0);
-#ifndef _OPENMP
-  GTEST_SKIP() << "built without OpenMP: one thread only";
-#endif
+  if (!ScopedThreads::runs(2)) GTEST_SKIP() << "built without OpenMP: one thread only";
   for (int threads : {2, 3, 7}) {
     const Sums other = run(threads);
     for (std::size_t i = 0; i < one.floes.size(); ++i) {
@@ -540,24 +528,15 @@ TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
       ASSERT_EQ(other.floes.torque[i], one.floes.torque[i]) << "floe " << i << ", " << threads << " threads";
     }
     for (int step = 0; step < 2; ++step) {
-      const ContactStepStats& x = other.stats[step];
-      const ContactStepStats& y = one.stats[step];
+      // every total, count and maximum, and what it names
+      auto totals = [](const ContactStepStats& t, const ContactStage::DampingLoss& d) {
+        return std::tuple(t.contacts, t.barrier_force, t.elastic_energy, t.friction_loss, t.abs_power,
+                          t.interpenetrations, t.cut_a, t.cut_b, t.barrier_overruns, t.barrier_overrun_depth,
+                          t.overrun_floe, t.max_overlap, t.worst_a, t.worst_b, d.now, d.later);
+      };
       const std::string where = std::to_string(threads) + " threads, step " + std::to_string(step);
-      EXPECT_EQ(x.contacts, y.contacts) << where;
-      EXPECT_EQ(x.barrier_force, y.barrier_force) << where;
-      EXPECT_EQ(x.elastic_energy, y.elastic_energy) << where;
-      EXPECT_EQ(x.friction_loss, y.friction_loss) << where;
-      EXPECT_EQ(x.abs_power, y.abs_power) << where;
-      EXPECT_EQ(x.interpenetrations, y.interpenetrations) << where;
-      EXPECT_EQ(x.barrier_overruns, y.barrier_overruns) << where;
-      EXPECT_EQ(x.barrier_overrun_depth, y.barrier_overrun_depth) << where;
-      EXPECT_EQ(x.overrun_floe, y.overrun_floe) << where;
-      EXPECT_EQ(x.max_overlap, y.max_overlap) << where;
-      EXPECT_EQ(x.worst_a, y.worst_a) << where;
-      EXPECT_EQ(x.worst_b, y.worst_b) << where;
+      EXPECT_EQ(totals(other.stats[step], other.damping[step]), totals(one.stats[step], one.damping[step])) << where;
       EXPECT_EQ(other.covered[step], one.covered[step]) << where;
-      EXPECT_EQ(other.damping[step].now, one.damping[step].now) << where;
-      EXPECT_EQ(other.damping[step].later, one.damping[step].later) << where;
       ASSERT_EQ(other.history[step].size(), one.history[step].size()) << where;
       for (std::size_t k = 0; k < one.history[step].size(); ++k) {
         const ContactRecord& a = other.history[step][k];

@@ -6,9 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "test_support.hpp"
 
 namespace pancake {
 namespace {
@@ -26,21 +24,14 @@ TEST(OrderedSum, HasThePlainLoopsBitsOnAnyThreadCount) {
   for (std::size_t i = 0; i < n; i += 2) pairwise += x[i] + x[i + 1];
   ASSERT_NE(pairwise, plain);  // the terms do tell orders apart
   for (int threads : {1, 2, 3, 7}) {
-#ifdef _OPENMP
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
-#else
-    if (threads > 1) continue;
-#endif
+    if (!testing::ScopedThreads::runs(threads)) continue;
+    const testing::ScopedThreads use(threads);
     EXPECT_EQ(ordered_sum(n, [&](std::size_t i) { return x[i]; }), plain) << threads << " threads";
     // below the parallel size, and none
     EXPECT_EQ(ordered_sum(100, [&](std::size_t i) { return x[i]; }),
               [&] { double s = 0.0; for (std::size_t i = 0; i < 100; ++i) s += x[i]; return s; }())
         << threads << " threads";
     EXPECT_EQ(ordered_sum(0, [&](std::size_t i) { return x[i]; }), 0.0);
-#ifdef _OPENMP
-    omp_set_num_threads(before);
-#endif
   }
 }
 
