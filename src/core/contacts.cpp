@@ -53,7 +53,14 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
-  if (shape_.r1 > 0.0) {
+  // each floe's axis and turn once a step where its pairs would ask for them more often than
+  // that: where the last step had as many candidate pairs as floes (a pile has six a floe, a
+  // loose layer of the paper's fewer than one, whose floes computed for nothing cost it 5%).
+  // Either way they are the same numbers
+  std::size_t candidates = 0;
+  for (const Padded<std::vector<CandidatePair>>& c : block_candidates_) candidates += c.value.size();
+  per_floe_ = shape_.r1 > 0.0 && candidates >= n;
+  if (per_floe_) {
     axis_.resize(n);
     turned_.resize(n);
   }
@@ -77,16 +84,19 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   return nb;
 }
 
+double ContactStage::turned_since_rebuild(const FloeArrays& floes, std::uint32_t i) const {
+  // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
+  const Eigen::Vector4d c = floes.orientation[i].coeffs();
+  const Eigen::Vector4d c0 = rebuild_orientation_[i].cast<double>();
+  const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
+  return 2.0 * shape_.r1 * d.norm();
+}
+
 void ContactStage::floes_of_block(const FloeArrays& floes, std::size_t t) {
-  if (!(shape_.r1 > 0.0)) return;  // spheres need neither
+  if (!per_floe_) return;
   for (std::uint32_t i = block_floes_[t]; i < block_floes_[t + 1]; ++i) {
-    const Eigen::Quaterniond& q = floes.orientation[i];
-    axis_[i] = floe_axis(q);
-    // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
-    const Eigen::Vector4d c = q.coeffs();
-    const Eigen::Vector4d c0 = rebuild_orientation_[i].cast<double>();
-    const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
-    turned_[i] = 2.0 * shape_.r1 * d.norm();
+    axis_[i] = floe_axis(floes.orientation[i]);
+    turned_[i] = turned_since_rebuild(floes, i);
   }
 }
 
@@ -106,8 +116,10 @@ void ContactStage::find_contacts(const FloeArrays& floes) {
 #pragma omp parallel num_threads(static_cast<int>(nb))
   {
     const auto first = static_cast<std::size_t>(thread_index()), stride = static_cast<std::size_t>(thread_count());
-    for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
+    if (per_floe_) {  // (the same for every thread: all of them wait, or none)
+      for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
 #pragma omp barrier
+    }
     for (std::size_t t = first; t < nb; t += stride) {
       const auto t0 = std::chrono::steady_clock::now();
       find_in_block(floes, t);
@@ -166,9 +178,23 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
   // 1e-7 of a metre for pairs within a few metres), and the round-off of the quaternions'
   // differences: far above all of them
   const double apart_margin = 1e-6 * (shape_.r1 + shape_.r2);
-  // each floe's turn since the list's rebuild and its axis, from floes_of_block
-  const double* turned = turned_.data();
-  const Vec3* axis = axis_.data();
+  // each floe's turn since the list's rebuild and its axis: from floes_of_block, or for each
+  // pair (a's once for its run of pairs)
+  const bool per_floe = per_floe_;
+  const double* turned_of_floe = turned_.data();
+  const Vec3* axis_of_floe = axis_.data();
+  std::uint32_t turned_floe = ~std::uint32_t{0};  // the floe whose turn turned_a holds
+  double turned_a = 0.0;
+  auto turned = [&](std::uint32_t i, bool is_a) {
+    if (per_floe) return turned_of_floe[i];
+    if (!is_a) return turned_since_rebuild(floes, i);
+    if (i != turned_floe) {
+      turned_floe = i;
+      turned_a = turned_since_rebuild(floes, i);
+    }
+    return turned_a;
+  };
+  auto axis = [&](std::uint32_t i) { return per_floe ? axis_of_floe[i] : floe_axis(floes.orientation[i]); };
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
@@ -187,14 +213,14 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const Vec3 move = offset - Vec3(apart.dx, apart.dy, apart.dz);
       const double moved2 = move.squaredNorm();
       if (moved2 < room * room && room > 0.0) {
-        if (std::sqrt(moved2) + turned[p.a] + turned[p.b] < room) {
+        if (std::sqrt(moved2) + turned(p.a, true) + turned(p.b, false) < room) {
           ++skipped;
           return;
         }
       }
     }
-    const CoreDisk da{ca, axis[p.a], shape_.r1};
-    const CoreDisk db{cb, axis[p.b], shape_.r1};
+    const CoreDisk da{ca, axis(p.a), shape_.r1};
+    const CoreDisk db{cb, axis(p.b), shape_.r1};
     const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
     if (g.touching) {
       out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
@@ -203,7 +229,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
       const double spare = g.distance - apart_distance - apart_margin;
       if (spare > 0.0) {
         apart = {static_cast<float>(offset.x()), static_cast<float>(offset.y()), static_cast<float>(offset.z()),
-                 static_cast<float>(spare), static_cast<float>(turned[p.a] + turned[p.b] + apart_margin)};
+                 static_cast<float>(spare), static_cast<float>(turned(p.a, true) + turned(p.b, false) + apart_margin)};
       }
     }
   };
@@ -218,7 +244,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     for (; k < end && candidates[k].a == a; ++k) pair_contact(candidates[k]);
     if (!floes.fixed[a] &&
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
-      const CoreDisk da{floes.position[a], spheres ? floe_axis(floes.orientation[a]) : axis[a], shape_.r1};
+      const CoreDisk da{floes.position[a], spheres ? floe_axis(floes.orientation[a]) : axis(a), shape_.r1};
       const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
       if (g.touching) out.emplace_back(a, 0u, true, 0.0, g, ContactResult{}, ContactRecord{});
     }
@@ -563,8 +589,10 @@ ContactStage::FindEvaluateSeconds ContactStage::find_and_evaluate_blocks(const F
 #pragma omp parallel num_threads(static_cast<int>(nb))
   {
     const auto first = static_cast<std::size_t>(thread_index()), stride = static_cast<std::size_t>(thread_count());
-    for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
+    if (per_floe_) {  // (the same for every thread: all of them wait, or none)
+      for (std::size_t t = first; t < nb; t += stride) floes_of_block(floes, t);
 #pragma omp barrier
+    }
     for (std::size_t t = first; t < nb; t += stride) {
       const auto a = Clock::now();
       find_in_block(floes, t);

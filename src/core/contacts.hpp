@@ -178,8 +178,11 @@ class ContactStage {
   std::size_t prepare_blocks(const FloeArrays& floes);
   // the axis and the turn since the list's rebuild (ApartPair) of each floe in block t, which
   // the pairs of every block read: each floe's once a step, not once for each of its pairs
-  // (the threads wait for one another between this and find_in_block)
+  // (the threads wait for one another between this and find_in_block), where prepare_blocks
+  // found it worth it (per_floe_)
   void floes_of_block(const FloeArrays& floes, std::size_t t);
+  // 2 r1 |q_i - q_i,0| (ApartPair)
+  double turned_since_rebuild(const FloeArrays& floes, std::uint32_t i) const;
   // block t's candidate pairs filtered and its contacts found
   void find_in_block(const FloeArrays& floes, std::size_t t);
   // block t's contacts evaluated, and its contacts with floes of later blocks listed
@@ -275,9 +278,11 @@ class ContactStage {
   };
   std::vector<ApartPair> apart_;
   std::vector<Eigen::Vector4f> rebuild_orientation_;
-  // this step's, per floe (floes_of_block): the axis, and 2 r1 |q - q_0|, m (ApartPair)
+  // this step's, per floe (floes_of_block, where per_floe_): the axis, and 2 r1 |q - q_0|, m
+  // (ApartPair)
   std::vector<Vec3> axis_;
   std::vector<double> turned_;
+  bool per_floe_ = false;
   bool skip_apart_ = true;                          // check_every_pair()
   std::vector<Padded<std::uint64_t>> skipped_;      // per block: pairs_skipped()
   ContactStepStats stats_;
