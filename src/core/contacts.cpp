@@ -803,11 +803,6 @@ void ContactStage::floes_reordered(const std::vector<std::uint32_t>& old_keys, c
   std::sort(history_.begin(), history_.end(), record_less);
 }
 
-void ContactStage::mark_covered(std::vector<std::uint8_t>& covered) const {
-  const std::size_t n = std::min(covered.size(), covered_.size());
-  for (std::size_t i = 0; i < n; ++i) covered[i] |= covered_[i];
-}
-
 ContactStage::DampingLoss ContactStage::damping_loss(const FloeArrays& floes, double dt) const {
   return damping_loss_at(StoredVelocities{floes.velocity.data(), floes.angular_velocity.data()}, dt);
 }

@@ -124,10 +124,9 @@ class ContactStage {
   // and the floes are isotropic (a sphere's kick is the predictor's: the same operations)
   DampingLoss damping_loss(const VelocityPredictor& kicked, double dt) const;
 
-  // covered[i] = 1 for each floe with another floe pressed under it (a contact whose normal
-  // points mostly up from the other floe to it) at the last sum_forces: the interior of a pile
-  // gets no drag
-  void mark_covered(std::vector<std::uint8_t>& covered) const;
+  // per floe, 1 where another floe is pressed under it (a contact whose normal points mostly
+  // up from the other floe to it) at the last sum_forces: the interior of a pile gets no drag
+  const std::vector<std::uint8_t>& covered() const { return covered_; }
   // whether sum_forces finds the covered floes (on by default; a world whose effects do not
   // ask turns it off)
   void track_covered(bool on) { track_covered_ = on; }
@@ -241,7 +240,7 @@ class ContactStage {
   // across twice a step.
   std::vector<Padded<std::vector<Active>>> blocks_;
   std::vector<Padded<BlockSums>> block_sums_;
-  std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (mark_covered)
+  std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (covered())
   bool track_covered_ = true;
   std::vector<std::uint32_t> block_floes_;
   std::vector<Padded<std::vector<CandidatePair>>> block_candidates_;

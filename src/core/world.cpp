@@ -365,8 +365,9 @@ void World::sum_contacts() {
 
 void World::apply_effects() {
   if (effects_.empty()) return;
-  covered_.assign(floes_.size(), 0);
-  if (contacts_) contacts_->mark_covered(covered_);
+  // (the contacts' sum finds the covered floes; without contacts none is)
+  if (!contacts_) covered_.assign(floes_.size(), 0);
+  const std::vector<std::uint8_t>& covered = contacts_ ? contacts_->covered() : covered_;
   const double t = time_ + dt_.chosen;
   // buoyancy and drag both want the wave at each floe's x: one sine and cosine per floe, not
   // two (its time counts with the first effect, buoyancy)
@@ -382,7 +383,7 @@ void World::apply_effects() {
     sampling = seconds_since(t0);
   }
   const EffectContext ctx{t, dt_.chosen, &mass_, predict_all_ ? &predicted_velocity_ : nullptr,
-                          predict_all_ ? &predicted_angular_velocity_ : nullptr, &covered_,
+                          predict_all_ ? &predicted_angular_velocity_ : nullptr, &covered,
                           scene_.water ? &surface_ : nullptr};
   for (std::size_t e = 0; e < effects_.size(); ++e) {
     const auto t0 = Clock::now();

@@ -163,7 +163,7 @@ class World {
   // velocities at the force evaluation, predicted from the half step with the last forces
   std::vector<Vec3> predicted_velocity_, predicted_angular_velocity_;
   bool predict_all_ = false;  // an effect needs every floe's predicted velocity (drag)
-  std::vector<std::uint8_t> covered_;  // per floe: another floe pressed under it
+  std::vector<std::uint8_t> covered_;  // per floe, all 0: a world without contacts has none covered
   Wave wave_;                             // the water's wave (calm: height 0)
   std::vector<Wave::Sample> surface_;     // per floe: the wave at its x, for this step's effects
   std::size_t buoyancy_index_ = 0;        // in effects_: the one whose time includes surface_'s

@@ -502,9 +502,7 @@ TEST(ContactBlocks, EachThreadSumsItsOwnFloesToTheOneThreadBits) {
       stage.sum_forces(out.floes, step == 1);
       out.stats.push_back(stage.stats());
       out.history.push_back(stage.history());
-      std::vector<std::uint8_t> covered(out.floes.size(), 0);
-      stage.mark_covered(covered);
-      out.covered.push_back(covered);
+      out.covered.push_back(stage.covered());
       out.damping.push_back(stage.damping_loss(out.floes, 1e-3));
     }
     return out;
