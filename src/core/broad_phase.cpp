@@ -16,28 +16,47 @@ BroadPhase::BroadPhase(double reach, double width) : reach_(reach), width_(width
   cell_y_ = width / ny_;
 }
 
-void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<CandidatePair>& pairs) {
-  pairs.clear();
+void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<CandidatePair>& pairs,
+                            bool match_previous) {
   const std::size_t n = positions.size();
-  if (n < 2) return;
+  if (n < 2) {
+    pairs.clear();
+    return;
+  }
 
   // columns in x cover the floes present, at least `reach` wide (wider when floes are spread
   // far apart, so that the grid never holds more than a few cells per floe). A floe whose
   // position is not finite gets no pairs: the run's health check reports it after the step.
-  double xmin = INFINITY, xmax = -INFINITY;
+  double xmin = INFINITY, xmax = -INFINITY, zmin = INFINITY, zmax = -INFINITY;
   for (const Vec3& p : positions) {
     if (!p.allFinite()) continue;
     xmin = std::min(xmin, p.x());
     xmax = std::max(xmax, p.x());
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
   }
-  if (!(xmin <= xmax)) return;
+  if (!(xmin <= xmax)) {
+    pairs.clear();
+    return;
+  }
   const double max_columns = 4.0 * static_cast<double>(n) + 16.0;
   cell_x_ = std::max(reach_, (xmax - xmin) / max_columns);
   const int nx = std::max(1, static_cast<int>(std::min(max_columns, (xmax - xmin) / cell_x_)) + 1);
-  const std::size_t ncells = static_cast<std::size_t>(nx) * ny_;
+  // Layers in z where the floes stand deep, so that a floe meets only the floes at its own
+  // height: a pile's keel reaches metres below its sail (10 m in the shortened H = 5 m
+  // scene's pile, where the columns alone tested ten times as many floes as they listed).
+  // The layers are at least `reach` thick and add no more cells than two a floe beyond the
+  // columns', so a loose layer keeps one (its columns already hold about one floe each)
+  const double columns = static_cast<double>(nx) * ny_;
+  const double max_layers = std::max(1.0, std::floor((2.0 * static_cast<double>(n) + 16.0) / columns));
+  cell_z_ = std::max(reach_, (zmax - zmin) / max_layers);
+  nz_ = std::max(1, static_cast<int>(std::min(max_layers, (zmax - zmin) / cell_z_)) + 1);
+  if (nz_ == 2) nz_ = 1;  // (every floe would meet both)
+  const std::size_t ncells = static_cast<std::size_t>(nx) * ny_ * nz_;
 
   // counting sort of slots into cells (the last one, past the grid, holds the non-finite);
-  // within a cell, slots stay in increasing order
+  // within a cell, slots stay in increasing order. A column's layers are consecutive cells,
+  // and so are a column's rows where there is one layer
   cell_start_.assign(ncells + 2, 0);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -46,7 +65,8 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
     } else {
       const int cx = std::min(nx - 1, static_cast<int>((positions[i].x() - xmin) / cell_x_));
       const int cy = std::min(ny_ - 1, static_cast<int>(wrap_periodic(positions[i].y(), width_) / cell_y_));
-      cell_of_[i] = static_cast<std::uint32_t>(cx * ny_ + cy);
+      const int cz = nz_ == 1 ? 0 : std::min(nz_ - 1, static_cast<int>((positions[i].z() - zmin) / cell_z_));
+      cell_of_[i] = static_cast<std::uint32_t>((cx * ny_ + cy) * nz_ + cz);
     }
     ++cell_start_[cell_of_[i] + 1];
   }
@@ -66,8 +86,24 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
     const int t = thread_index();
     const int nt = thread_count();
     pairs_of(positions, n * t / nt, n * (t + 1) / nt, nx, per_thread_[t].value);
+    if (match_previous) match(pairs, per_thread_[t].value);
   }
+  pairs.clear();
   for (int t = 0; t < threads; ++t) pairs.insert(pairs.end(), per_thread_[t].value.begin(), per_thread_[t].value.end());
+}
+
+void BroadPhase::match(const std::vector<CandidatePair>& previous, std::vector<CandidatePair>& found) {
+  // both sorted by (a, b): a walk through previous from the first pair of found's first floe
+  if (found.empty()) return;
+  auto by_a = [](const CandidatePair& c, std::uint32_t a) { return c.a < a; };
+  std::size_t k = static_cast<std::size_t>(std::lower_bound(previous.begin(), previous.end(), found.front().a, by_a) -
+                                           previous.begin());
+  const std::size_t end = previous.size();
+  for (CandidatePair& p : found) {
+    while (k < end && (previous[k].a < p.a || (previous[k].a == p.a && previous[k].b < p.b))) ++k;
+    const bool same = k < end && previous[k].a == p.a && previous[k].b == p.b && previous[k].shift_y == p.shift_y;
+    p.listed = same ? static_cast<std::uint32_t>(k) : not_listed;
+  }
 }
 
 void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first, std::size_t last,
@@ -75,19 +111,23 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
   const double reach2 = reach_ * reach_;
   for (std::size_t i = first; i < last; ++i) {
     if (cell_of_[i] >= ncells_) continue;
-    const int cx = static_cast<int>(cell_of_[i] / ny_);
-    const int cy = static_cast<int>(cell_of_[i] % ny_);
-    // the neighbouring rows in y as runs of consecutive cells of a column (a column's cells
-    // are consecutive, and so are their slots in cell_items_): one run of three rows away
-    // from the seam, else each row on its own, each once even when the grid has fewer than
-    // three rows. The pairs are sorted below, so the order they are found in does not matter
+    const std::uint32_t column = cell_of_[i] / static_cast<std::uint32_t>(nz_);
+    const int cx = static_cast<int>(column / ny_);
+    const int cy = static_cast<int>(column % ny_);
+    const int cz = static_cast<int>(cell_of_[i] % static_cast<std::uint32_t>(nz_));
+    // the neighbouring cells of a column as runs of consecutive cells: with one layer, one run
+    // of three rows in y away from the seam, else each row on its own, each once even when
+    // the grid has fewer than three rows; with layers, each row's run of up to three layers.
+    // The pairs are sorted below, so the order they are found in does not matter
     int run_first[3], run_count[3];
     int runs = 0;
-    if (cy >= 1 && cy + 1 < ny_) {
+    if (nz_ == 1 && cy >= 1 && cy + 1 < ny_) {
       run_first[0] = cy - 1;
       run_count[0] = 3;
       runs = 1;
     } else {
+      const int z_first = std::max(0, cz - 1);
+      const int z_count = std::min(nz_ - 1, cz + 1) - z_first + 1;
       int rows[3];
       int nrows = 0;
       for (int dy = -1; dy <= 1; ++dy) {
@@ -95,8 +135,8 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
         if (std::find(rows, rows + nrows, r) == rows + nrows) rows[nrows++] = r;
       }
       for (int k = 0; k < nrows; ++k) {
-        run_first[k] = rows[k];
-        run_count[k] = 1;
+        run_first[k] = rows[k] * nz_ + z_first;
+        run_count[k] = z_count;
       }
       runs = nrows;
     }
@@ -106,7 +146,7 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
       const int x = cx + dx;
       if (x < 0 || x >= nx) continue;
       for (int k = 0; k < runs; ++k) {
-        const std::size_t c = static_cast<std::size_t>(x) * ny_ + run_first[k];
+        const std::size_t c = static_cast<std::size_t>(x) * ny_ * nz_ + run_first[k];
         const std::uint32_t end = cell_start_[c + run_count[k]];
         for (std::uint32_t s = cell_start_[c]; s < end; ++s) {
           const std::uint32_t j = cell_items_[s];

@@ -1,5 +1,5 @@
-// Broad phase: a uniform grid of columns in x-y, periodic in y, that lists the floe pairs
-// whose bounding spheres overlap. O(N) to build and to query; no allocation once warm.
+// Broad phase: a uniform grid of columns in x-y, periodic in y, in layers in z where the floes
+// stand deep (a pile), that lists the floe pairs whose bounding spheres overlap. O(N) to build and to query; no allocation once warm.
 #pragma once
 
 #include <cmath>
@@ -17,6 +17,9 @@ struct CandidatePair {
   double shift_y;   // m, added to b's y to bring it next to a across the periodic seam
   std::uint32_t listed = 0;  // the pair's place in the neighbour list (core/neighbour_list.hpp)
 };
+
+// CandidatePair::listed of a pair that no earlier list held (BroadPhase::find_pairs)
+inline constexpr std::uint32_t not_listed = 0xFFFFFFFFu;
 
 // std::round(x) to the bit, without the library call for |x| < 0.5: the turns of the period
 // to the nearest image, -width round(dy / width), are zero for nearly every pair (SSE2 has no
@@ -37,12 +40,19 @@ class BroadPhase {
   // width: period in y, m (must be at least 2 reach so that one image is nearest)
   BroadPhase(double reach, double width);
 
-  // pairs sorted by (a, b), each once, with the nearest periodic image
-  void find_pairs(const std::vector<Vec3>& positions, std::vector<CandidatePair>& pairs);
+  // pairs sorted by (a, b), each once, with the nearest periodic image. match_previous: pairs
+  // holds the pairs of an earlier call on the same floes in the same slots, and each pair
+  // found gets in `listed` its place among them, where they held it with the same image
+  // shift, else not_listed (so that what was known of a pair outlives the list; else
+  // `listed` is 0)
+  void find_pairs(const std::vector<Vec3>& positions, std::vector<CandidatePair>& pairs,
+                  bool match_previous = false);
 
   double reach() const { return reach_; }
 
  private:
+  // each pair of found (sorted by (a, b)) its place in previous, or not_listed
+  static void match(const std::vector<CandidatePair>& previous, std::vector<CandidatePair>& found);
   // pairs (i, j > i) of the slots first..last-1, sorted by j for each i
   void pairs_of(const std::vector<Vec3>& positions, std::size_t first, std::size_t last, int nx,
                 std::vector<CandidatePair>& out) const;
@@ -51,6 +61,8 @@ class BroadPhase {
   int ny_ = 1;
   double cell_y_ = 0.0;
   double cell_x_ = 0.0;
+  int nz_ = 1;
+  double cell_z_ = 0.0;
   std::size_t ncells_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
   std::vector<Padded<std::vector<CandidatePair>>> per_thread_;

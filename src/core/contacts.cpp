@@ -43,13 +43,7 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
 std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
   if (neighbours_.rebuilds() != separation_list_) {
-    separation_.assign(neighbours_.listed_count(), Vec3::Zero());
-    // (disks only: spheres touch along their centre line, at no cost worth skipping)
-    if (shape_.r1 > 0.0) {
-      apart_.assign(neighbours_.listed_count(), ApartPair{});
-      rebuild_orientation_.resize(floes.size());
-      for (std::size_t i = 0; i < floes.size(); ++i) rebuild_orientation_[i] = floes.orientation[i].coeffs().cast<float>();
-    }
+    pairs_relisted(floes);
     separation_list_ = neighbours_.rebuilds();
   }
   const auto n = static_cast<std::uint32_t>(floes.size());
@@ -82,6 +76,83 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   for (std::size_t t = 1; t < nb; ++t)
     block_floes_[t] = std::clamp(static_cast<std::uint32_t>(block_share_[t] * static_cast<double>(n)), block_floes_[t - 1], n);
   return nb;
+}
+
+namespace {
+
+// 2 r1 |q - q_0| for four floats each, q_0 with the sign nearer q (ApartPair)
+double turn_between(const Eigen::Vector4f& q, const Eigen::Vector4f& q0, double r1) {
+  const Eigen::Vector4d c = q.cast<double>(), c0 = q0.cast<double>();
+  const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
+  return 2.0 * r1 * d.norm();
+}
+
+// values[k] = values[from(k)] for every k < count where from(k) != not_listed, else `none`,
+// in place. from is increasing where listed, so a value moving down (from(k) > k) is read
+// from a place whose own value moves down too (from(from(k)) > from(k)), and the moves down,
+// made upward, read each place before it is written; the moves up, made downward, likewise;
+// the places with nothing to take are written last
+template <class T, class From>
+void move_in_place(std::vector<T>& values, std::size_t count, const From& from, const T& none) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t f = from(k);
+    if (f != not_listed && f > k) values[k] = values[f];
+  }
+  for (std::size_t k = count; k-- > 0;) {
+    const std::uint32_t f = from(k);
+    if (f != not_listed && f < k) values[k] = values[f];
+  }
+  for (std::size_t k = 0; k < count; ++k)
+    if (from(k) == not_listed) values[k] = none;
+}
+
+}  // namespace
+
+void ContactStage::pairs_relisted(const FloeArrays& floes) {
+  const std::size_t listed = neighbours_.listed_count();
+  const auto from = [this](std::size_t k) { return neighbours_.listed_before(k); };
+  // a proof that a pair is apart, and its last closest direction, outlive the rebuild where
+  // the list kept the pair: most pairs of a pile are proven apart, and started over they all
+  // went through the narrow phase again at every rebuild (half the extra cost of its step)
+  if (separation_.size() < listed) separation_.resize(listed, Vec3::Zero());
+  move_in_place(separation_, listed, from, Vec3(Vec3::Zero()));
+  separation_.resize(listed);
+  // (disks only: spheres touch along their centre line, at no cost worth skipping)
+  if (!(shape_.r1 > 0.0)) return;
+  const std::size_t n = floes.size();
+  const bool same_floes = rebuild_orientation_.size() == n;
+  if (apart_.size() < listed) apart_.resize(listed, ApartPair{});
+  if (same_floes) {
+    // A proof's turn is bounded from the old orientations q_0 at the rebuild (ApartPair); from
+    // the new ones q_0' it is bounded by |q - q_0'| + |q_0' - q_0| + |q_0 - q_then|, so each
+    // kept proof takes the two floes' turns between the rebuilds into its own, with the margin
+    // again for their floats (a proof kept across many rebuilds grows until it no longer
+    // leaves room, and the pair is proven again). Each floe's turn goes to turned_ until
+    // floes_of_block fills it with this step's
+    const double margin = 1e-6 * (shape_.r1 + shape_.r2);
+    const double r1 = shape_.r1;
+    turned_.resize(n);
+    double* turn = turned_.data();
+    Eigen::Vector4f* q0 = rebuild_orientation_.data();
+    const Quat* q = floes.orientation.data();
+    PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
+      const Eigen::Vector4f now = q[i].coeffs().cast<float>();
+      turn[i] = turn_between(now, q0[i], r1);
+      q0[i] = now;
+    });
+    for (std::size_t k = 0; k < listed; ++k) {
+      const std::uint32_t f = from(k);
+      if (f == not_listed || !(apart_[f].spare > 0.0f)) continue;
+      const CandidatePair& p = neighbours_.pair(k);
+      apart_[f].turned = static_cast<float>(static_cast<double>(apart_[f].turned) + turn[p.a] + turn[p.b] + margin);
+    }
+    move_in_place(apart_, listed, from, ApartPair{});
+  } else {
+    std::fill(apart_.begin(), apart_.begin() + static_cast<std::ptrdiff_t>(listed), ApartPair{});
+    rebuild_orientation_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) rebuild_orientation_[i] = floes.orientation[i].coeffs().cast<float>();
+  }
+  apart_.resize(listed);
 }
 
 double ContactStage::turned_since_rebuild(const FloeArrays& floes, std::uint32_t i) const {

@@ -175,6 +175,9 @@ class ContactStage {
   // the neighbour list brought up to date and this step's cuts between the blocks: the
   // number of blocks
   std::size_t prepare_blocks(const FloeArrays& floes);
+  // the neighbour list was rebuilt: what is known of each pair it kept (its proof of being
+  // apart, its last closest direction) follows it to its new place, the rest starts over
+  void pairs_relisted(const FloeArrays& floes);
   // the axis and the turn since the list's rebuild (ApartPair) of each floe in block t, which
   // the pairs of every block read: each floe's once a step, not once for each of its pairs
   // (the threads wait for one another between this and find_in_block), where prepare_blocks
@@ -252,8 +255,8 @@ class ContactStage {
   std::vector<std::uint32_t> reorder_slot_;  // floes_reordered: each old slot's new one
   // for each pair of the neighbour list, its closest direction when last computed (zero: not
   // yet), which bounds most near misses apart at the next step (floe_floe_contact). It only
-  // saves work: a step restored without it gives the same bits. Cleared when the list is
-  // rebuilt (its pairs then change places).
+  // saves work: a step restored without it gives the same bits. A rebuild of the list moves
+  // each kept pair's to its new place (pairs_relisted).
   std::vector<Vec3> separation_;
   std::uint64_t separation_list_ = ~std::uint64_t{0};  // the list's rebuild it belongs to
   // Pairs proven apart with room to spare skip their narrow phase until the floes may have
@@ -269,7 +272,8 @@ class ContactStage {
   // little, and neighbours ride it together, so a pair stays skipped for many steps where a
   // bound from the fastest floe's motion gave it one or two. It only saves work: a skipped pair
   // is one the narrow phase would find apart or (a face candidate) pressing at no point, whose
-  // forces are zero. Per listed pair; cleared when the list is rebuilt.
+  // forces are zero. Per listed pair; a rebuild of the list keeps the proofs of the pairs it
+  // keeps, with the floes' turns between the two rebuilds added (pairs_relisted).
   struct ApartPair {
     float dx = 0.0f, dy = 0.0f, dz = 0.0f;  // m, D then
     float spare = 0.0f;   // m, less a margin for the floats' rounding (0: not proven apart)

@@ -48,6 +48,11 @@ class NeighbourList {
   // pairs listed at the last rebuild; a returned pair's `listed` is its place among them, the
   // same from one rebuild to the next
   std::size_t listed_count() const { return listed_.size(); }
+  // listed pair k's place in the list before the last rebuild, where that rebuild kept the
+  // floes in their slots and the list held the pair with the same image shift, else
+  // not_listed: what a caller knows of each listed pair can outlive a rebuild
+  const CandidatePair& pair(std::size_t k) const { return listed_[k]; }  // a and b of listed pair k
+  std::uint32_t listed_before(std::size_t k) const { return matched_ ? listed_[k].listed : not_listed; }
 
  private:
   bool must_rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) const;
@@ -62,6 +67,7 @@ class NeighbourList {
   std::vector<Vec3> reference_;         // positions at the last rebuild
   std::vector<std::uint32_t> ids_;      // floes at the last rebuild
   std::uint64_t rebuilds_ = 0;
+  bool matched_ = false;                // the last rebuild matched the pairs (listed_before)
   double moved_since_rebuild_ = 0.0;    // m, the reports' sum (+inf: unknown)
   double reported_ = 0.0;               // m, reported since the last update
   bool has_report_ = false;

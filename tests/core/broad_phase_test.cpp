@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "scene_builders.hpp"
 
@@ -16,11 +17,14 @@ namespace {
 
 TEST(BroadPhase, MatchesAllPairsWithPeriodicImages) {
   // grids of two and three rows (every row next to the seam) and of eight (runs of three
-  // rows away from it)
+  // rows away from it); floes in one layer, and 12 m deep as in a pile's keel, where the grid
+  // cuts its columns into layers (13 on the narrowest domain, 5 on the widest)
+  for (const double depth : {0.3, 6.0})
   for (const double width : {2.0, 3.0, 8.75}) {
+    SCOPED_TRACE("depth " + std::to_string(2.0 * depth) + " m");
     const double reach = 1.0;
     std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> ux(0.0, 30.0), uy(0.0, width), uz(-0.3, 0.3);
+    std::uniform_real_distribution<double> ux(0.0, 30.0), uy(0.0, width), uz(-depth, depth);
     std::vector<Vec3> p(600);
     for (auto& x : p) x = Vec3(ux(rng), uy(rng), uz(rng));
     BroadPhase bp(reach, width);

@@ -364,7 +364,7 @@ TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoo
   // tilting it by 0.13 rad about its centre (its rim over a then dips 54 mm), closes the room
   // and more: the pair is checked and found pressing, though the first leaves the floes' turns
   // and the second their relative position as they were. (Every move stays within the
-  // neighbour list's skin, so that the list is not rebuilt, which would forget the proof.)
+  // neighbour list's skin, so that the list is not rebuilt: the next test rebuilds it.)
   const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
   ContactLaw law;
   law.stiffness_n = 167e3;
@@ -393,6 +393,64 @@ TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoo
     }
     EXPECT_EQ(contacts(), 1u) << (closing == 0 ? "b lowered" : "b tilted");
     EXPECT_EQ(stage.pairs_skipped(), 1u);
+  }
+}
+
+TEST(ContactStage, AProofOfBeingApartOutlivesTheNeighbourListsRebuildWithTheTurnsBetween) {
+  // The pair of the test before, proven apart with its 0.75 mm of room. Moving both floes
+  // together by more than half the list's skin (0.1 m) rebuilds the list, and the proof
+  // follows the pair to its new place in it: skipped again. A third floe that comes into the
+  // list beside them at the rebuild, in a lower slot, puts the pair last instead of first:
+  // the proof must still find it. Then b is tilted by 0.13 rad (its rim over a dips 54 mm)
+  // at the same time as the rebuild: the new list starts its turns from the new
+  // orientations, so only the turn the kept proof took in at the rebuild can say that
+  // the room has closed. Each time the counts are those of a stage that checks every pair.
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  const MassModel mass{shape.mass, shape.mass, shape.inertia};
+  const double face_cos = std::cos(8.0 * std::numbers::pi / 180.0);
+  const std::vector<Vec3> rest(3, Vec3::Zero());
+  for (int third = 0; third < 2; ++third) {
+    FloeArrays f;
+    // floe 0 far off (no pairs) or, from the first rebuild on, beside the pair
+    f.push_back(0, Vec3(50.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+    f.push_back(1, Vec3(5.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+    f.push_back(2, Vec3(5.6, 5.0, 0.2095), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
+    ContactStage stage(law, shape, mass, 20.0, std::nullopt, face_cos);
+    ContactStage every(law, shape, mass, 20.0, std::nullopt, face_cos);
+    every.check_every_pair();
+    auto contacts = [&] {
+      FloeArrays a = f, b = f;
+      for (FloeArrays* x : {&a, &b}) {
+        std::fill(x->force.begin(), x->force.end(), Vec3::Zero());
+        std::fill(x->torque.begin(), x->torque.end(), Vec3::Zero());
+      }
+      stage.find_contacts(a);
+      stage.apply_forces(a, rest, rest, 1e-3);
+      every.find_contacts(b);
+      every.apply_forces(b, rest, rest, 1e-3);
+      EXPECT_EQ(stage.stats().contacts, every.stats().contacts);
+      EXPECT_EQ(a.force, b.force);
+      EXPECT_EQ(a.torque, b.torque);
+      return stage.stats().contacts;
+    };
+    ASSERT_EQ(contacts(), 0u);
+    ASSERT_EQ(stage.pairs_skipped(), 0u);
+    const std::uint64_t rebuilds = stage.neighbours().rebuilds();
+    for (std::size_t i = 1; i < 3; ++i) f.position[i] += Vec3(0.3, 0.0, 0.01);  // together, past half the skin
+    if (third == 1) f.position[0] = Vec3(5.6, 6.03, 0.1);  // within the list's reach of both, apart
+    EXPECT_EQ(contacts(), 0u);
+    ASSERT_EQ(stage.neighbours().rebuilds(), rebuilds + 1);
+    ASSERT_EQ(stage.neighbours().listed_count(), third == 1 ? 3u : 1u);
+    EXPECT_EQ(stage.pairs_skipped(), 1u) << "the proof kept through the rebuild, third floe " << third;
+    // tilted during the next rebuild
+    for (std::size_t i = 1; i < 3; ++i) f.position[i] += Vec3(0.3, 0.0, 0.0);
+    f.position[0] += Vec3(0.3, 0.0, 0.0);
+    f.orientation[2] = Quat(Eigen::AngleAxisd(-0.13, Vec3::UnitY()));
+    EXPECT_EQ(contacts(), 1u) << "b tilted as the list was rebuilt, third floe " << third;
+    ASSERT_EQ(stage.neighbours().rebuilds(), rebuilds + 2);
+    EXPECT_EQ(every.pairs_skipped(), 0u);
   }
 }
 

@@ -92,6 +92,54 @@ TEST(NeighbourList, ReturnsTheGridsPairsAtEveryStepOfARandomWalk) {
   EXPECT_GT(list.rebuilds(), 1u);
 }
 
+TEST(NeighbourList, EachPairKnowsItsPlaceInTheListBeforeARebuildOfTheSameFloes) {
+  // The random layer drifts apart and across the seam: at each rebuild, a pair the old list
+  // held with the same image shift names its old place, every other pair not_listed; a
+  // rebuild after a floe left and another took its slot names none
+  std::mt19937_64 rng(5);
+  RandomLayer layer(rng);
+  std::vector<Vec3>& p = layer.p;
+  std::uniform_real_distribution<double> step(-0.01, 0.01);
+  NeighbourList list(reach, width, skin);
+  std::vector<CandidatePair> got, before;
+  list.find_pairs(p, layer.ids, got);
+  int rebuilds = 0, kept = 0, new_pairs = 0;
+  for (int s = 0; s < 300; ++s) {
+    before.clear();
+    for (std::size_t k = 0; k < list.listed_count(); ++k) before.push_back(list.pair(k));
+    const std::uint64_t r = list.rebuilds();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p[i] += Vec3(step(rng) + 0.002 * std::sin(0.1 * static_cast<double>(i)), step(rng), 0.0);
+      p[i].y() = wrap_periodic(p[i].y(), width);
+    }
+    const bool leave = s == 150;
+    if (leave) {
+      p[7] += Vec3(0.5, 0.0, 0.0);
+      layer.ids[7] = 1000;
+    }
+    list.find_pairs(p, layer.ids, got);
+    if (list.rebuilds() == r) continue;
+    ++rebuilds;
+    for (std::size_t k = 0; k < list.listed_count(); ++k) {
+      const CandidatePair& c = list.pair(k);
+      const std::uint32_t f = list.listed_before(k);
+      const auto it = std::find_if(before.begin(), before.end(), [&](const CandidatePair& o) {
+        return o.a == c.a && o.b == c.b && o.shift_y == c.shift_y;
+      });
+      if (leave || it == before.end()) {
+        EXPECT_EQ(f, not_listed) << "step " << s << " pair " << k;
+        ++new_pairs;
+      } else {
+        EXPECT_EQ(f, static_cast<std::uint32_t>(it - before.begin())) << "step " << s << " pair " << k;
+        ++kept;
+      }
+    }
+  }
+  EXPECT_GT(rebuilds, 10);
+  EXPECT_GT(kept, 10 * new_pairs);  // most pairs outlive a rebuild, some are new at each
+  EXPECT_GT(new_pairs, rebuilds);
+}
+
 TEST(NeighbourList, FloesCrossingTheSeamDoNotRebuildIt) {
   // a layer drifting steadily in +y, 1 mm a step, crossing the seam all the time: the list
   // keeps the grid's pairs and shifts at every step, and rebuilds only as often as the drift
