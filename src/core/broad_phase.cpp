@@ -111,10 +111,12 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
   const double reach2 = reach_ * reach_;
   for (std::size_t i = first; i < last; ++i) {
     if (cell_of_[i] >= ncells_) continue;
-    const std::uint32_t column = cell_of_[i] / static_cast<std::uint32_t>(nz_);
+    // (one layer, most grids: no division by the layers)
+    const std::uint32_t layers = static_cast<std::uint32_t>(nz_);
+    const std::uint32_t column = layers == 1 ? cell_of_[i] : cell_of_[i] / layers;
+    const int cz = layers == 1 ? 0 : static_cast<int>(cell_of_[i] - column * layers);
     const int cx = static_cast<int>(column / ny_);
-    const int cy = static_cast<int>(column % ny_);
-    const int cz = static_cast<int>(cell_of_[i] % static_cast<std::uint32_t>(nz_));
+    const int cy = static_cast<int>(column - static_cast<std::uint32_t>(cx) * ny_);
     // the neighbouring cells of a column as runs of consecutive cells: with one layer, one run
     // of three rows in y away from the seam, else each row on its own, each once even when
     // the grid has fewer than three rows; with layers, each row's run of up to three layers.
@@ -142,11 +144,12 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
     }
     const Vec3 xi = positions[i];
     const std::size_t begin = out.size();
+    const std::size_t column_cells = static_cast<std::size_t>(ny_) * layers;
     for (int dx = -1; dx <= 1; ++dx) {
       const int x = cx + dx;
       if (x < 0 || x >= nx) continue;
       for (int k = 0; k < runs; ++k) {
-        const std::size_t c = static_cast<std::size_t>(x) * ny_ * nz_ + run_first[k];
+        const std::size_t c = static_cast<std::size_t>(x) * column_cells + run_first[k];
         const std::uint32_t end = cell_start_[c + run_count[k]];
         for (std::uint32_t s = cell_start_[c]; s < end; ++s) {
           const std::uint32_t j = cell_items_[s];
@@ -160,8 +163,20 @@ void BroadPhase::pairs_of(const std::vector<Vec3>& positions, std::size_t first,
         }
       }
     }
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end(),
-              [](const CandidatePair& p, const CandidatePair& q) { return p.b < q.b; });
+    // by b: an insertion sort, as the pairs come in runs of ascending slots (each cell's), a
+    // few a floe (std::sort's set-up cost a fifth of a pile's rebuild)
+    CandidatePair* found = out.data() + begin;
+    const std::size_t count = out.size() - begin;
+    for (std::size_t m = 1; m < count; ++m) {
+      if (!(found[m].b < found[m - 1].b)) continue;
+      const CandidatePair moving = found[m];
+      std::size_t at = m;
+      do {
+        found[at] = found[at - 1];
+        --at;
+      } while (at > 0 && moving.b < found[at - 1].b);
+      found[at] = moving;
+    }
   }
 }
 

@@ -38,7 +38,10 @@ ContactStage::ContactStage(const ContactLaw& law, const FloeShape& shape, const 
       parallel_cos_(parallel_cos),
       neighbours_(2.0 * shape.outer_radius(), width, skin_fraction * 2.0 * shape.outer_radius()),
       viscosity_one_free_(law.viscosity(mass.translational_mass)),
-      viscosity_two_free_(law.viscosity(0.5 * mass.translational_mass)) {}
+      viscosity_two_free_(law.viscosity(0.5 * mass.translational_mass)) {
+  // (spheres keep nothing per listed pair: pairs_relisted)
+  neighbours_.keep_places(shape.r1 > 0.0);
+}
 
 std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
   neighbours_.update(floes.position, floes.id);
@@ -114,11 +117,12 @@ void ContactStage::pairs_relisted(const FloeArrays& floes) {
   // a proof that a pair is apart, and its last closest direction, outlive the rebuild where
   // the list kept the pair: most pairs of a pile are proven apart, and started over they all
   // went through the narrow phase again at every rebuild (half the extra cost of its step)
+  // (disks only: spheres touch along their centre line, with no closest points to search and
+  // no cost worth skipping)
+  if (!(shape_.r1 > 0.0)) return;
   if (separation_.size() < listed) separation_.resize(listed, Vec3::Zero());
   move_in_place(separation_, listed, from, Vec3(Vec3::Zero()));
   separation_.resize(listed);
-  // (disks only: spheres touch along their centre line, at no cost worth skipping)
-  if (!(shape_.r1 > 0.0)) return;
   const std::size_t n = floes.size();
   const bool same_floes = rebuild_orientation_.size() == n;
   if (apart_.size() < listed) apart_.resize(listed, ApartPair{});

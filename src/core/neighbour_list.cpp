@@ -59,7 +59,7 @@ bool NeighbourList::must_rebuild(const std::vector<Vec3>& positions,
 
 void NeighbourList::rebuild(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& ids) {
   // the same floes in the same slots: each pair learns its place in the old list
-  matched_ = rebuilds_ > 0 && positions.size() == reference_.size() && ids == ids_;
+  matched_ = keep_places_ && rebuilds_ > 0 && positions.size() == reference_.size() && ids == ids_;
   grid_.find_pairs(positions, listed_, matched_);
   reference_ = positions;
   ids_ = ids;

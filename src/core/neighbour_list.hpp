@@ -51,6 +51,9 @@ class NeighbourList {
   // listed pair k's place in the list before the last rebuild, where that rebuild kept the
   // floes in their slots and the list held the pair with the same image shift, else
   // not_listed: what a caller knows of each listed pair can outlive a rebuild
+  // whether a rebuild finds each pair's old place (listed_before; on by default: a caller that
+  // keeps nothing per pair turns it off)
+  void keep_places(bool on) { keep_places_ = on; }
   const CandidatePair& pair(std::size_t k) const { return listed_[k]; }  // a and b of listed pair k
   std::uint32_t listed_before(std::size_t k) const { return matched_ ? listed_[k].listed : not_listed; }
 
@@ -68,6 +71,7 @@ class NeighbourList {
   std::vector<std::uint32_t> ids_;      // floes at the last rebuild
   std::uint64_t rebuilds_ = 0;
   bool matched_ = false;                // the last rebuild matched the pairs (listed_before)
+  bool keep_places_ = true;
   double moved_since_rebuild_ = 0.0;    // m, the reports' sum (+inf: unknown)
   double reported_ = 0.0;               // m, reported since the last update
   bool has_report_ = false;
