@@ -359,7 +359,11 @@ Drift drift(FloeArrays& floes, const MassModel& mass, RotationScheme scheme, dou
       const Lanes px = cw * qx + cx * qw + cy * qz - cz * qy;
       const Lanes py = cw * qy - cx * qz + cy * qw + cz * qx;
       const Lanes pz = cw * qz + cx * qy - cy * qx + cz * qw;
-      const Lanes scale = 1.0 / (pw * pw + px * px + py * py + pz * pz).sqrt();
+      // |c q| = (1 + a²) |q|, and q is a unit quaternion to round-off: Newton's step for
+      // 1/|q| from 1, (3 - |q|²)/2, is 1/|q| to round-off (its error (|q|² - 1)² is far below it)
+      // and keeps the norm from drifting; one division, no square root
+      const Lanes q2 = qx * qx + qy * qy + qz * qz + qw * qw;
+      const Lanes scale = (0.5 * (3.0 - q2)) / (1.0 + (ax * ax + ay * ay + az * az));
       const Lanes ux = px * scale, uy = py * scale, uz = pz * scale, uw = pw * scale;
       if (!fixed[i]) orientation[i].coeffs() << ux[0], uy[0], uz[0], uw[0];
       if (second && !fixed[i + 1]) orientation[i + 1].coeffs() << ux[1], uy[1], uz[1], uw[1];
