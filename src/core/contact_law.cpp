@@ -98,10 +98,19 @@ TangentialForce tangential_spring_force(const ContactLaw& law, const Vec3& n, do
   // contact's is zero and stays so: its two square roots are skipped)
   const double old_sq = tangential.squaredNorm();
   if (old_sq > 0.0) {
-    const double old_mag = std::sqrt(old_sq);
-    tangential -= tangential.dot(n) * n;
-    const double in_plane = tangential.norm();
-    if (in_plane > 0.0) tangential *= old_mag / in_plane;
+    // scaled back by |T| / |T - (T.n) n| = 1 / sqrt(1 - x), x = (T.n)² / |T|²: the contact's
+    // normal turns little in a step, so x is tiny, and there the series 1 + x/2 + 3x²/8 is
+    // that to round-off (its next term, 5x³/16, is below 2^-55 for x < 2^-18); else the two
+    // square roots
+    const double along = tangential.dot(n);
+    tangential -= along * n;
+    const double x = along * along / old_sq;
+    if (x < 0x1p-18) {
+      tangential *= 1.0 + x * (0.5 + 0.375 * x);
+    } else {
+      const double in_plane = tangential.norm();
+      if (in_plane > 0.0) tangential *= std::sqrt(old_sq) / in_plane;
+    }
   }
 
   // the spring stretches by the tangential displacement over the step just taken; a new
