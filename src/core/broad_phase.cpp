@@ -44,7 +44,7 @@ void BroadPhase::find_pairs(const std::vector<Vec3>& positions, std::vector<Cand
   const int nx = std::max(1, static_cast<int>(std::min(max_columns, (xmax - xmin) / cell_x_)) + 1);
   // Layers in z where the floes stand deep, so that a floe meets only the floes at its own
   // height: a pile's keel reaches metres below its sail (10 m in the shortened H = 5 m
-  // scene's pile, where the columns alone tested ten times as many floes as they listed).
+  // scene's pile, where the columns alone tested twelve times as many pairs as they listed).
   // The layers are at least `reach` thick and add no more cells than two a floe beyond the
   // columns', so a loose layer keeps one (its columns already hold about one floe each)
   const double columns = static_cast<double>(nx) * ny_;
