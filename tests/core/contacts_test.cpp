@@ -356,6 +356,16 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
   EXPECT_GT(pressed, 1000u);
 }
 
+// a contact stage for the paper's floes (1 m by 167 mm, k_n = 167 kN/m, an 8 degree face
+// angle) on a domain 20 m wide without a barrier
+ContactStage paper_floe_stage() {
+  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
+  ContactLaw law;
+  law.stiffness_n = 167e3;
+  const MassModel mass{shape.mass, shape.mass, shape.inertia};
+  return ContactStage(law, shape, mass, 20.0, std::nullopt, std::cos(8.0 * std::numbers::pi / 180.0));
+}
+
 TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoom) {
   // Disk b lies flat over a, their faces overlapping in projection and their core disks
   // 0.2095 m apart: past the pressing distance (reach 0.167 m plus the face window, 0.20875 m)
@@ -365,17 +375,12 @@ TEST(ContactStage, APairProvenApartIsCheckedAgainOnceItsFloesMayHaveClosedTheRoo
   // and more: the pair is checked and found pressing, though the first leaves the floes' turns
   // and the second their relative position as they were. (Every move stays within the
   // neighbour list's skin, so that the list is not rebuilt: the next test rebuilds it.)
-  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
-  ContactLaw law;
-  law.stiffness_n = 167e3;
-  const MassModel mass{shape.mass, shape.mass, shape.inertia};
-  const double face_cos = std::cos(8.0 * std::numbers::pi / 180.0);
   const std::vector<Vec3> rest(2, Vec3::Zero());
   for (int closing = 0; closing < 2; ++closing) {
     FloeArrays f;
     f.push_back(0, Vec3(5.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
     f.push_back(1, Vec3(5.6, 5.0, 0.2095), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
-    ContactStage stage(law, shape, mass, 20.0, std::nullopt, face_cos);
+    ContactStage stage = paper_floe_stage();
     auto contacts = [&] {
       stage.find_contacts(f);
       stage.apply_forces(f, rest, rest, 1e-3);
@@ -405,11 +410,6 @@ TEST(ContactStage, AProofOfBeingApartOutlivesTheNeighbourListsRebuildWithTheTurn
   // at the same time as the rebuild: the new list starts its turns from the new
   // orientations, so only the turn the kept proof took in at the rebuild can say that
   // the room has closed. Each time the counts are those of a stage that checks every pair.
-  const FloeShape shape = make_floe_shape(1.0, 0.167, 900.0);
-  ContactLaw law;
-  law.stiffness_n = 167e3;
-  const MassModel mass{shape.mass, shape.mass, shape.inertia};
-  const double face_cos = std::cos(8.0 * std::numbers::pi / 180.0);
   const std::vector<Vec3> rest(3, Vec3::Zero());
   for (int third = 0; third < 2; ++third) {
     FloeArrays f;
@@ -417,8 +417,7 @@ TEST(ContactStage, AProofOfBeingApartOutlivesTheNeighbourListsRebuildWithTheTurn
     f.push_back(0, Vec3(50.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
     f.push_back(1, Vec3(5.0, 5.0, 0.0), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
     f.push_back(2, Vec3(5.6, 5.0, 0.2095), Quat::Identity(), Vec3::Zero(), Vec3::Zero(), false);
-    ContactStage stage(law, shape, mass, 20.0, std::nullopt, face_cos);
-    ContactStage every(law, shape, mass, 20.0, std::nullopt, face_cos);
+    ContactStage stage = paper_floe_stage(), every = paper_floe_stage();
     every.check_every_pair();
     auto contacts = [&] {
       FloeArrays a = f, b = f;
