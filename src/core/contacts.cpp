@@ -83,9 +83,10 @@ std::size_t ContactStage::prepare_blocks(const FloeArrays& floes) {
 
 namespace {
 
-// 2 r1 |q - q_0| for four floats each, q_0 with the sign nearer q (ApartPair)
-double turn_between(const Eigen::Vector4f& q, const Eigen::Vector4f& q0, double r1) {
-  const Eigen::Vector4d c = q.cast<double>(), c0 = q0.cast<double>();
+// 2 r1 |q - q_0| for a floe's four quaternion numbers q and its orientation at the list's
+// rebuild q_0 (in floats), q_0 with the sign nearer q (ApartPair)
+double turn_between(const Eigen::Vector4d& c, const Eigen::Vector4f& q0, double r1) {
+  const Eigen::Vector4d c0 = q0.cast<double>();
   const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
   return 2.0 * r1 * d.norm();
 }
@@ -141,7 +142,7 @@ void ContactStage::pairs_relisted(const FloeArrays& floes) {
     const Quat* q = floes.orientation.data();
     PANCAKE_FOR_EACH_INDEX(parallel_loop(n), i, n, {
       const Eigen::Vector4f now = q[i].coeffs().cast<float>();
-      turn[i] = turn_between(now, q0[i], r1);
+      turn[i] = turn_between(now.cast<double>(), q0[i], r1);
       q0[i] = now;
     });
     for (std::size_t k = 0; k < listed; ++k) {
@@ -160,11 +161,7 @@ void ContactStage::pairs_relisted(const FloeArrays& floes) {
 }
 
 double ContactStage::turned_since_rebuild(const FloeArrays& floes, std::uint32_t i) const {
-  // 2 r1 |q_i - q_i,0|, q_i,0 with the sign nearer q_i (ApartPair)
-  const Eigen::Vector4d c = floes.orientation[i].coeffs();
-  const Eigen::Vector4d c0 = rebuild_orientation_[i].cast<double>();
-  const Eigen::Vector4d d = c.dot(c0) < 0.0 ? Eigen::Vector4d(c + c0) : Eigen::Vector4d(c - c0);
-  return 2.0 * shape_.r1 * d.norm();
+  return turn_between(floes.orientation[i].coeffs(), rebuild_orientation_[i], shape_.r1);
 }
 
 void ContactStage::floes_of_block(const FloeArrays& floes, std::size_t t) {
@@ -794,7 +791,7 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, boo
       if (nz < -lying) covered_[c.a] = 1;
       else if (nz > lying && c.b < last) covered_[c.b] = 1;
     }
-    sum_contact(c, floes, sums);
+    sum_contact(c, floes, sums, keep_terms);
     if (keep_terms) {
       sums.energy[k++] = {r.elastic_energy, r.friction_loss, r.abs_power};
     } else {
@@ -806,7 +803,7 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, boo
   }
 }
 
-void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums) const {
+void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums, bool keep_terms) const {
   const ContactResult& r = c.result;
   ContactStepStats& stats = sums.stats;
   // passing through: core disks that cut each other have no closest direction left to push
@@ -815,8 +812,11 @@ void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSu
   // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
   bool through = false;
   if (c.barrier) {
-    sums.barrier_fx.push_back(r.force_on_b.x());
-    sums.stats.barrier_force += r.force_on_b.x();
+    if (keep_terms) {
+      sums.barrier_fx.push_back(r.force_on_b.x());
+    } else {
+      stats.barrier_force += r.force_on_b.x();
+    }
     const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
     const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
     const double x = floes.position[c.a].x();

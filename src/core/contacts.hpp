@@ -216,8 +216,9 @@ class ContactStage {
   // next_history_ and its numbers into block_sums_[t], with each contact's energy terms where
   // keep_terms (for the totals over several blocks), else their sums
   void sum_block(std::size_t t, FloeArrays& floes, bool replace, bool keep_terms);
-  // contact c's counts and maxima into sums.stats, and its barrier force
-  void sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums) const;
+  // contact c's counts and maxima into sums.stats, and its barrier force: into
+  // sums.barrier_fx where keep_terms (for the totals over several blocks), else into the sum
+  void sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums, bool keep_terms) const;
   // damping_loss with velocities(i, v, w) giving floe i's velocities
   template <class Velocities>
   DampingLoss damping_loss_at(const Velocities& velocities, double dt) const;
