@@ -600,7 +600,7 @@ void ContactStage::evaluate_block(std::size_t t, const FloeArrays& floes, const 
   std::vector<Active>& block = blocks_[t].value;
   BlockSums& sums = block_sums_[t].value;
   sums.cross.clear();
-  sums.kept = 0;
+  sums.kept = sums.summed = sums.damped = 0;
   const std::uint32_t end = block_floes_[t + 1];
   std::size_t hint = 0;
   for (std::size_t k = 0; k < block.size(); ++k) {
@@ -608,6 +608,8 @@ void ContactStage::evaluate_block(std::size_t t, const FloeArrays& floes, const 
     evaluate_contact(c, floes, velocities, dt, hint);
     if (!c.barrier && c.b >= end) sums.cross.push_back(static_cast<std::uint32_t>(k));
     if (keeps_record(c)) ++sums.kept;
+    if (in_sums(c)) ++sums.summed;
+    if (in_damping(c)) ++sums.damped;
   }
 }
 
@@ -693,33 +695,31 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
   // by the thread whose block holds its slot: block t's contacts touch floes of blocks t and
   // later only (b > a), so a floe of block t takes those of the earlier blocks' contacts that
   // reach it (their `cross` lists, in order) and then its own block's. The step's totals are
-  // summed in contact order on this thread after, from each contact's three numbers; the bits
-  // do not depend on the thread count
+  // summed in chunks of contacts (sum_chunks): each block sums the chunks it holds whole, and
+  // this thread the rest and the chunks' sums; the bits do not depend on the thread count
   const std::size_t nb = blocks_.size();
   const std::size_t n = floes.size();
   covered_.resize(track_covered_ ? n : 0);
-  std::size_t kept = 0;
+  std::size_t kept = 0, place = 0;
   for (std::size_t t = 0; t < nb; ++t) {
-    block_sums_[t].value.first_record = kept;
-    kept += block_sums_[t].value.kept;
+    BlockSums& b = block_sums_[t].value;
+    b.first_record = kept;
+    kept += b.kept;
+    b.first_place = place;
+    place += b.summed;
   }
   next_history_.resize(kept);
-  if (nb == 1) {
-    // one block: its own sums are the totals, in contact order
-    sum_block(0, floes, replace, false);
-    stats_ = block_sums_[0].value.stats;
-    history_.swap(next_history_);
-    return;
-  }
-  if (n < parallel_min_floes) {
-    for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace, true);
+  places_ = place;
+  chunk_terms_.resize(sum_chunks(place));
+  if (nb == 1 || n < parallel_min_floes) {
+    for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace);
   } else {
 #pragma omp parallel num_threads(static_cast<int>(nb))
     for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count()))
-      sum_block(t, floes, replace, true);
+      sum_block(t, floes, replace);
   }
-  // the totals, in contact order: counts and first maxima from each block in turn (a later
-  // block's maximum counts only where it is larger, as in one pass), sums contact by contact
+  // the totals: counts and first maxima from each block in turn (a later block's maximum
+  // counts only where it is larger, as in one pass), the sums in chunks of contacts
   stats_ = ContactStepStats{};
   for (std::size_t t = 0; t < nb; ++t) {
     const BlockSums& b = block_sums_[t].value;
@@ -740,17 +740,18 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
       stats_.worst_a = x.worst_a;
       stats_.worst_b = x.worst_b;
     }
-    for (double fx : b.barrier_fx) stats_.barrier_force += fx;
-    for (const std::array<double, 3>& e : b.energy) {
-      stats_.elastic_energy += e[0];
-      stats_.friction_loss += e[1];
-      stats_.abs_power += e[2];
-    }
   }
+  const std::array<double, 4> sums = chunked_total(
+      nb, [&](std::size_t t) { return std::pair(block_sums_[t].value.terms.data(), block_sums_[t].value.summed); },
+      place, chunk_terms_.data());
+  stats_.elastic_energy = sums[0];
+  stats_.friction_loss = sums[1];
+  stats_.abs_power = sums[2];
+  stats_.barrier_force = sums[3];
   history_.swap(next_history_);
 }
 
-void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, bool keep_terms) {
+void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
   const std::uint32_t first = block_floes_[t], last = block_floes_[t + 1];
   BlockSums& sums = block_sums_[t].value;
   if (replace) {
@@ -774,11 +775,11 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, boo
     }
   }
   sums.stats = ContactStepStats{};
-  sums.barrier_fx.clear();
-  sums.energy.resize(keep_terms ? blocks_[t].value.size() : 0);
+  const std::vector<Active>& block = blocks_[t].value;
+  sums.terms.resize(sums.summed);
   std::size_t k = 0;
   ContactRecord* record = next_history_.data() + sums.first_record;
-  for (const Active& c : blocks_[t].value) {
+  for (const Active& c : block) {
     const ContactResult& r = c.result;
     floes.force[c.a] -= r.force_on_b;
     floes.torque[c.a] -= r.torque_on_a;
@@ -791,32 +792,21 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace, boo
       if (nz < -lying) covered_[c.a] = 1;
       else if (nz > lying && c.b < last) covered_[c.b] = 1;
     }
-    sum_contact(c, floes, sums, keep_terms);
-    if (keep_terms) {
-      sums.energy[k++] = {r.elastic_energy, r.friction_loss, r.abs_power};
-    } else {
-      sums.stats.elastic_energy += r.elastic_energy;
-      sums.stats.friction_loss += r.friction_loss;
-      sums.stats.abs_power += r.abs_power;
-    }
+    sum_contact(c, floes, sums.stats);
+    if (in_sums(c)) sums.terms[k++] = {r.elastic_energy, r.friction_loss, r.abs_power, c.barrier ? r.force_on_b.x() : 0.0};
     if (keeps_record(c)) *record++ = c.record;
   }
+  sum_whole_chunks(sums.terms.data(), sums.first_place, sums.summed, places_, chunk_terms_.data());
 }
 
-void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums, bool keep_terms) const {
+void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, ContactStepStats& stats) const {
   const ContactResult& r = c.result;
-  ContactStepStats& stats = sums.stats;
   // passing through: core disks that cut each other have no closest direction left to push
   // apart along. Against the barrier the normal stays +x however deep the overlap: a core
   // past the wall is an overrun, counted, and a floe is passing through only once all of it
   // is behind the wall (its rearmost point, r1 sqrt(1 - a_x^2) + r2 behind its centre)
   bool through = false;
   if (c.barrier) {
-    if (keep_terms) {
-      sums.barrier_fx.push_back(r.force_on_b.x());
-    } else {
-      stats.barrier_force += r.force_on_b.x();
-    }
     const double ax = std::min(1.0, std::abs(floe_axis(floes.orientation[c.a]).x()));
     const double core_reach = shape_.r1 * std::sqrt(std::max(0.0, 1.0 - ax * ax));
     const double x = floes.position[c.a].x();
@@ -904,30 +894,34 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
     }
     return std::array<double, 2>{h * 0.5 * (r.damping_step_loss + rate), h * 0.5 * (3.0 * rate - r.damping_step_loss)};
   };
-  DampingLoss loss;
   const std::size_t nb = blocks_.size();
-  if (nb <= 1) {
-    for_each_contact([&](const Active& c) {
-      const std::array<double, 2> x = terms(c);
-      loss.now += x[0];
-      loss.later += x[1];
-    });
-    return loss;
+  std::size_t places = 0;
+  for (std::size_t t = 0; t < nb; ++t) {
+    block_sums_[t].value.first_damping_place = places;
+    places += block_sums_[t].value.damped;
   }
-  // on the threads that found the contacts, whose caches hold them and their floes
-#pragma omp parallel num_threads(static_cast<int>(nb))
-  for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count())) {
+  chunk_damping_.resize(sum_chunks(places));
+  auto block_terms = [&](std::size_t t) {
     const std::vector<Active>& block = blocks_[t].value;
-    std::vector<std::array<double, 2>>& out = block_sums_[t].value.damping;
-    out.resize(block.size());
-    for (std::size_t k = 0; k < block.size(); ++k) out[k] = terms(block[k]);
+    const BlockSums& sums = block_sums_[t].value;
+    sums.damping.resize(sums.damped);
+    std::size_t k = 0;
+    for (const Active& c : block)
+      if (in_damping(c)) sums.damping[k++] = terms(c);
+    sum_whole_chunks(sums.damping.data(), sums.first_damping_place, sums.damped, places, chunk_damping_.data());
+  };
+  if (nb <= 1) {
+    for (std::size_t t = 0; t < nb; ++t) block_terms(t);
+  } else {
+    // on the threads that found the contacts, whose caches hold them and their floes
+#pragma omp parallel num_threads(static_cast<int>(nb))
+    for (std::size_t t = static_cast<std::size_t>(thread_index()); t < nb; t += static_cast<std::size_t>(thread_count()))
+      block_terms(t);
   }
-  for (std::size_t t = 0; t < nb; ++t)
-    for (const std::array<double, 2>& x : block_sums_[t].value.damping) {
-      loss.now += x[0];
-      loss.later += x[1];
-    }
-  return loss;
+  const std::array<double, 2> sum = chunked_total(
+      nb, [&](std::size_t t) { return std::pair(block_sums_[t].value.damping.data(), block_sums_[t].value.damped); },
+      places, chunk_damping_.data());
+  return DampingLoss{sum[0], sum[1]};
 }
 
 }  // namespace pancake

@@ -200,33 +200,46 @@ class ContactStage {
   struct BlockSums {
     std::vector<std::uint32_t> cross;  // its contacts (places in the block) with b in a later block
     std::size_t kept = 0;              // records it keeps (evaluate_block)
+    // its contacts with terms in the step's sums, and with a dashpot's (evaluate_block)
+    std::size_t summed = 0, damped = 0;
     std::size_t first_record = 0;      // where they go in next_history_
-    // its contacts' counts and maxima, the first of each kept, and its sums in order (the
-    // energies' only without keep_terms)
+    // its contacts' counts and maxima, the first of each kept (the sums are the terms')
     ContactStepStats stats;
-    std::vector<double> barrier_fx;              // N, its barrier contacts' x-forces, in order
-    std::vector<std::array<double, 3>> energy;   // each contact's elastic energy, friction loss, |power|
-    // each contact's terms of DampingLoss (damping_loss_at, which is const: scratch)
+    // the terms of the step's sums (sum_chunks) of its contacts that have any (in_sums):
+    // elastic energy, friction loss, |power|, and the x-force on the barrier (0 for a pair of
+    // floes); and the place of its first among the step's
+    std::vector<std::array<double, 4>> terms;
+    std::size_t first_place = 0;
+    // the same of DampingLoss (damping_loss_at, which is const: scratch)
     mutable std::vector<std::array<double, 2>> damping;
+    mutable std::size_t first_damping_place = 0;
   };
   // a pair in reach that presses nowhere and keeps no spring leaves no record
   static bool keeps_record(const Active& c) { return c.result.pressed || c.record.tangential.squaredNorm() > 0.0; }
+  // The step's sums are in chunks of the contacts with terms in them (sum_chunks): a pair
+  // skipped for being proven apart (apart_) would have none, and is not there, so the
+  // contacts that count are the same whether it was skipped or not (a restored run proves its
+  // pairs apart again from nothing)
+  static bool in_sums(const Active& c) {
+    const ContactResult& r = c.result;
+    return r.elastic_energy != 0.0 || r.friction_loss != 0.0 || r.abs_power != 0.0 ||
+           (c.barrier && r.force_on_b.x() != 0.0);
+  }
+  static bool in_damping(const Active& c) {
+    const ContactResult& r = c.result;
+    return r.damping_step_loss != 0.0 || r.damping_on_b.squaredNorm() > 0.0 || r.damping_torque_a.squaredNorm() > 0.0 ||
+           r.damping_torque_b.squaredNorm() > 0.0;
+  }
   // block t's floes: forces and torques (cleared first where `replace`) from the earlier
   // blocks' contacts that reach them and from its own, and covered_; its records into
-  // next_history_ and its numbers into block_sums_[t], with each contact's energy terms where
-  // keep_terms (for the totals over several blocks), else their sums
-  void sum_block(std::size_t t, FloeArrays& floes, bool replace, bool keep_terms);
-  // contact c's counts and maxima into sums.stats, and its barrier force: into
-  // sums.barrier_fx where keep_terms (for the totals over several blocks), else into the sum
-  void sum_contact(const Active& c, const FloeArrays& floes, BlockSums& sums, bool keep_terms) const;
+  // next_history_, its counts and maxima into block_sums_[t], each contact's terms of the
+  // step's sums, and the sums of the chunks of them it holds whole (sum_whole_chunks)
+  void sum_block(std::size_t t, FloeArrays& floes, bool replace);
+  // contact c's counts and maxima into stats
+  void sum_contact(const Active& c, const FloeArrays& floes, ContactStepStats& stats) const;
   // damping_loss with velocities(i, v, w) giving floe i's velocities
   template <class Velocities>
   DampingLoss damping_loss_at(const Velocities& velocities, double dt) const;
-  template <class F>
-  void for_each_contact(F&& f) const {
-    for (const Padded<std::vector<Active>>& block : blocks_)
-      for (const Active& c : block.value) f(c);
-  }
 
   ContactLaw law_;
   FloeShape shape_;
@@ -244,6 +257,12 @@ class ContactStage {
   // across twice a step.
   std::vector<Padded<std::vector<Active>>> blocks_;
   std::vector<Padded<BlockSums>> block_sums_;
+  // the step's sums over its contacts, in chunks of their places (sum_chunks, in_sums), so
+  // that the bits do not depend on the cut into blocks: the places at the last sum_forces,
+  // and the sums of the chunks (BlockSums::terms; the same of damping_loss_at's terms)
+  std::size_t places_ = 0;
+  std::vector<std::array<double, 4>> chunk_terms_;
+  mutable std::vector<std::array<double, 2>> chunk_damping_;
   std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (covered())
   bool track_covered_ = true;
   std::vector<std::uint32_t> block_floes_;

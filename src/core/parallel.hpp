@@ -2,6 +2,8 @@
 // and its per-floe loops' threading.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -68,28 +70,92 @@ inline bool parallel_loop(std::size_t n) { return n >= parallel_min_floes && max
     }                                                                  \
   } while (false)
 
-// the sum over i < n of term(i), in order from i = 0: the same bits as a plain loop's sum.
-// Where the loop is parallel the terms are computed on the threads, each for the floes its
-// static block holds, and only they (8 bytes a floe) come to this thread to be summed: a
-// whole-array pass here would move each floe's lines from the other core's cache and back.
-// The terms go to one scratch array per calling thread, whoever calls
-inline std::vector<double>& ordered_sum_terms() {
-  thread_local std::vector<double> terms;
-  return terms;
+// Sums in chunks, whose bits do not depend on how the terms are shared among threads: the
+// terms, in order, summed sum_chunk at a time (each chunk from zero, in order), and then the
+// chunks' sums in order from zero. The chunks are fixed by the terms' places alone, so a
+// thread can sum the chunks of its own terms where they lie, and only the chunks' sums (one
+// number for sum_chunk terms) come to one thread to be totalled: summed term by term there,
+// the terms of a pile's contacts and floes were about 3% of its step on two threads, all of
+// it with the other thread waiting. sum_chunk floes are within a few lines of memory, so a
+// thread's chunks of a per-floe sum hold nearly the floes its static block of the loops
+// holds.
+inline constexpr std::size_t sum_chunk = 16;
+
+// chunks of `total` terms
+inline std::size_t sum_chunks(std::size_t total) { return (total + sum_chunk - 1) / sum_chunk; }
+
+// the sum over i < n of term(i) in chunks (above); where the loop is parallel each thread
+// sums its static block of the chunks
+inline std::vector<double>& chunked_sum_scratch() {
+  thread_local std::vector<double> chunks;
+  return chunks;
 }
 template <class Term>
-double ordered_sum(std::size_t n, const Term& term) {
+double chunked_sum(std::size_t n, const Term& term) {
+  const std::size_t nc = sum_chunks(n);
+  auto chunk = [&](std::size_t c) {
+    double s = 0.0;
+    const std::size_t end = std::min(n, (c + 1) * sum_chunk);
+    for (std::size_t i = c * sum_chunk; i < end; ++i) s += term(i);
+    return s;
+  };
   double sum = 0.0;
   if (!parallel_loop(n)) {
-    for (std::size_t i = 0; i < n; ++i) sum += term(i);
+    for (std::size_t c = 0; c < nc; ++c) sum += chunk(c);
     return sum;
   }
-  std::vector<double>& terms = ordered_sum_terms();
-  terms.resize(n);
-  double* t = terms.data();
+  std::vector<double>& chunks = chunked_sum_scratch();
+  chunks.resize(nc);
+  double* out = chunks.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) t[i] = term(i);
-  for (std::size_t i = 0; i < n; ++i) sum += t[i];
+  for (std::size_t c = 0; c < nc; ++c) out[c] = chunk(c);
+  for (std::size_t c = 0; c < nc; ++c) sum += out[c];
+  return sum;
+}
+
+// The same over a sequence of `total` terms of N numbers each, cut into blocks of consecutive
+// places (one a thread, any cut). A block holding places [first, first + count) sums the
+// chunks lying wholly in it into chunks[c] ...
+template <std::size_t N>
+void sum_whole_chunks(const std::array<double, N>* terms, std::size_t first, std::size_t count, std::size_t total,
+                      std::array<double, N>* chunks) {
+  const std::size_t end = first + count;
+  for (std::size_t c = (first + sum_chunk - 1) / sum_chunk; c * sum_chunk < end; ++c) {
+    const std::size_t chunk_end = std::min(total, (c + 1) * sum_chunk);
+    if (chunk_end > end) break;
+    std::array<double, N> s{};
+    for (std::size_t p = c * sum_chunk; p < chunk_end; ++p)
+      for (std::size_t v = 0; v < N; ++v) s[v] += terms[p - first][v];
+    chunks[c] = s;
+  }
+}
+// ... and then one thread totals them, block by block in order: block(b) gives block b's
+// terms and count; the chunks cut by the blocks' ends are summed here, term by term
+template <std::size_t N, class Block>
+std::array<double, N> chunked_total(std::size_t blocks, const Block& block, std::size_t total,
+                                    const std::array<double, N>* chunks) {
+  std::array<double, N> sum{}, carry{};
+  std::size_t first = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const auto [terms, count] = block(b);
+    const std::size_t end = first + count;
+    std::size_t p = first;
+    while (p < end) {
+      const std::size_t c = p / sum_chunk;
+      const std::size_t chunk_end = std::min(total, (c + 1) * sum_chunk);
+      if (p == c * sum_chunk && chunk_end <= end) {
+        for (std::size_t v = 0; v < N; ++v) sum[v] += chunks[c][v];
+        p = chunk_end;
+        continue;
+      }
+      if (p == c * sum_chunk) carry = {};
+      for (; p < std::min(chunk_end, end); ++p)
+        for (std::size_t v = 0; v < N; ++v) carry[v] += terms[p - first][v];
+      if (p == chunk_end)
+        for (std::size_t v = 0; v < N; ++v) sum[v] += carry[v];
+    }
+    first = end;
+  }
   return sum;
 }
 

@@ -350,6 +350,14 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
     }
     ASSERT_EQ(skipping.ledger().dissipated_normal, checking.ledger().dissipated_normal) << "step " << step;
     ASSERT_EQ(skipping.ledger().dissipated_friction, checking.ledger().dissipated_friction) << "step " << step;
+    // the step's sums, in chunks of the contacts that have terms in them: the same chunks
+    // whether the pairs proven apart were skipped or not
+    const ContactStepStats& x = *skipping.contact_stats();
+    const ContactStepStats& y = *checking.contact_stats();
+    ASSERT_EQ(x.elastic_energy, y.elastic_energy) << "step " << step;
+    ASSERT_EQ(x.abs_power, y.abs_power) << "step " << step;
+    ASSERT_EQ(x.friction_loss, y.friction_loss) << "step " << step;
+    ASSERT_EQ(x.barrier_force, y.barrier_force) << "step " << step;
   }
   EXPECT_EQ(checking.contact_stage()->pairs_skipped(), 0u);
   EXPECT_GT(skipping.contact_stage()->pairs_skipped(), 5000u);

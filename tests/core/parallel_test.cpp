@@ -1,9 +1,12 @@
-// The threading helpers: an ordered sum has a plain loop's bits on any thread count.
+// The threading helpers: a sum in chunks has the same bits on any thread count and for any cut
+// of its terms into blocks.
 #include "core/parallel.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -11,27 +14,81 @@
 namespace pancake {
 namespace {
 
-TEST(OrderedSum, HasThePlainLoopsBitsOnAnyThreadCount) {
-  // terms spread over twelve orders of magnitude with both signs: a sum in any other order
-  // (threads' partial sums, a reduction) rounds differently
-  const std::size_t n = 20000;
-  std::vector<double> x(n);
-  for (std::size_t i = 0; i < n; ++i)
-    x[i] = std::sin(0.37 * static_cast<double>(i)) * std::pow(10.0, static_cast<double>(i % 13) - 6.0);
-  double plain = 0.0;
-  for (double v : x) plain += v;
-  double pairwise = 0.0;
-  for (std::size_t i = 0; i < n; i += 2) pairwise += x[i] + x[i + 1];
-  ASSERT_NE(pairwise, plain);  // the terms do tell orders apart
-  for (int threads : {1, 2, 3, 7}) {
-    if (!testing::ScopedThreads::runs(threads)) continue;
-    const testing::ScopedThreads use(threads);
-    EXPECT_EQ(ordered_sum(n, [&](std::size_t i) { return x[i]; }), plain) << threads << " threads";
-    // below the parallel size, and none
-    EXPECT_EQ(ordered_sum(100, [&](std::size_t i) { return x[i]; }),
-              [&] { double s = 0.0; for (std::size_t i = 0; i < 100; ++i) s += x[i]; return s; }())
-        << threads << " threads";
-    EXPECT_EQ(ordered_sum(0, [&](std::size_t i) { return x[i]; }), 0.0);
+// terms spread over twelve orders of magnitude with both signs: sums in different orders
+// (a plain loop, threads' partial sums, a reduction) round differently
+double term(std::size_t i) {
+  return std::sin(0.37 * static_cast<double>(i)) * std::pow(10.0, static_cast<double>(i % 13) - 6.0);
+}
+
+// the definition, written out: each run of sum_chunk terms from the first summed from zero,
+// then the runs' sums
+double in_chunks(const std::vector<double>& x) {
+  double sum = 0.0;
+  for (std::size_t c = 0; c < x.size(); c += sum_chunk) {
+    double s = 0.0;
+    for (std::size_t i = c; i < std::min(x.size(), c + sum_chunk); ++i) s += x[i];
+    sum += s;
+  }
+  return sum;
+}
+
+TEST(ChunkedSum, HasTheSameBitsOnAnyThreadCount) {
+  for (const std::size_t n : {std::size_t{20003}, std::size_t{100}, std::size_t{0}}) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = term(i);
+    double plain = 0.0;
+    for (double v : x) plain += v;
+    if (n > 1000) {
+      ASSERT_NE(in_chunks(x), plain);  // the terms do tell the orders apart
+    }
+    for (int threads : {1, 2, 3, 7}) {
+      if (!testing::ScopedThreads::runs(threads)) continue;
+      const testing::ScopedThreads use(threads);
+      EXPECT_EQ(chunked_sum(n, [&](std::size_t i) { return x[i]; }), in_chunks(x)) << n << " terms, " << threads << " threads";
+    }
+  }
+}
+
+TEST(ChunkedSum, BlocksCutAnywhereGiveTheSameBits) {
+  // 1000 terms of two numbers (the second the first's negative, times 3) cut into blocks:
+  // none, whole chunks, single terms, empty blocks, blocks within one chunk, a pseudo-random
+  // cut. Each block sums the chunks it holds whole, the total the rest: always the
+  // definition's bits
+  const std::size_t n = 1000;
+  std::vector<std::array<double, 2>> x(n);
+  std::vector<double> first(n), second(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = {term(i), -3.0 * term(i + 7)};
+    first[i] = x[i][0];
+    second[i] = x[i][1];
+  }
+  std::vector<std::vector<std::size_t>> cuts;  // each block's count
+  cuts.push_back({n});
+  cuts.push_back({0, n, 0});
+  cuts.push_back(std::vector<std::size_t>(n / sum_chunk, sum_chunk));
+  cuts.back().push_back(n % sum_chunk);
+  cuts.push_back(std::vector<std::size_t>(n, 1));
+  cuts.push_back({3, 0, 5, 1, n - 9});
+  std::vector<std::size_t> random;
+  for (std::size_t left = n, k = 1; left > 0; ++k) {
+    const std::size_t c = std::min(left, (k * 7919) % 37);
+    random.push_back(c);
+    left -= c;
+  }
+  cuts.push_back(random);
+  for (std::size_t cut = 0; cut < cuts.size(); ++cut) {
+    std::vector<std::array<double, 2>> chunks(sum_chunks(n), {1e300, 1e300});  // to be written
+    std::vector<std::pair<const std::array<double, 2>*, std::size_t>> blocks;
+    std::size_t at = 0;
+    for (const std::size_t count : cuts[cut]) {
+      sum_whole_chunks(x.data() + at, at, count, n, chunks.data());
+      blocks.emplace_back(x.data() + at, count);
+      at += count;
+    }
+    ASSERT_EQ(at, n);
+    const std::array<double, 2> total = chunked_total(blocks.size(), [&](std::size_t b) { return blocks[b]; }, n, chunks.data());
+    EXPECT_EQ(total[0], in_chunks(first)) << "cut " << cut;
+    EXPECT_EQ(total[1], in_chunks(second)) << "cut " << cut;
   }
 }
 

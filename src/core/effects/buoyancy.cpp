@@ -513,7 +513,7 @@ void Buoyancy::apply(const EffectContext& ctx, FloeArrays& floes) {
 }
 
 double Buoyancy::power(const FloeArrays& floes) const {
-  return ordered_sum(std::min(force_.size(), floes.size()), [&](std::size_t i) {
+  return chunked_sum(std::min(force_.size(), floes.size()), [&](std::size_t i) {
     return force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
   });
 }

@@ -70,7 +70,7 @@ void Drag::apply(const EffectContext& ctx, FloeArrays& floes) {
 }
 
 double Drag::power(const FloeArrays& floes) const {
-  return ordered_sum(std::min(force_.size(), floes.size()), [&](std::size_t i) {
+  return chunked_sum(std::min(force_.size(), floes.size()), [&](std::size_t i) {
     return force_[i].dot(floes.velocity[i]) + moment_[i].dot(floes.angular_velocity[i]);
   });
 }

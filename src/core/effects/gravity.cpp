@@ -12,7 +12,7 @@ void Gravity::apply(const EffectContext& ctx, FloeArrays& floes) {
 
 double Gravity::potential_energy(const FloeArrays& floes, const MassModel& mass) const {
   // a fixed floe's term is -0, which leaves any sum as it is
-  const double sum_z = ordered_sum(floes.size(), [&](std::size_t i) {
+  const double sum_z = chunked_sum(floes.size(), [&](std::size_t i) {
     return floes.fixed[i] ? -0.0 : floes.position[i].z();
   });
   return mass.mass * g_ * sum_z;
