@@ -700,17 +700,19 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
   const std::size_t nb = blocks_.size();
   const std::size_t n = floes.size();
   covered_.resize(track_covered_ ? n : 0);
-  std::size_t kept = 0, place = 0;
+  std::size_t kept = 0, places = 0;
   for (std::size_t t = 0; t < nb; ++t) {
-    BlockSums& b = block_sums_[t].value;
-    b.first_record = kept;
-    kept += b.kept;
-    b.first_place = place;
-    place += b.summed;
+    block_sums_[t].value.first_record = kept;
+    kept += block_sums_[t].value.kept;
+    places += block_sums_[t].value.summed;
   }
   next_history_.resize(kept);
-  places_ = place;
-  chunk_terms_.resize(sum_chunks(place));
+  chunk_terms_.resize(sum_chunks(places));
+  for (std::size_t t = 0, place = 0; t < nb; ++t) {
+    BlockSums& b = block_sums_[t].value;
+    b.sums.start(place, b.summed, places, chunk_terms_.data());
+    place += b.summed;
+  }
   if (nb == 1 || n < parallel_min_floes) {
     for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace);
   } else {
@@ -742,8 +744,8 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
     }
   }
   const std::array<double, 4> sums = chunked_total(
-      nb, [&](std::size_t t) { return std::pair(block_sums_[t].value.terms.data(), block_sums_[t].value.summed); },
-      place, chunk_terms_.data());
+      nb, [&](std::size_t t) -> const ChunkedBlock<4>& { return block_sums_[t].value.sums; }, places,
+      chunk_terms_.data());
   stats_.elastic_energy = sums[0];
   stats_.friction_loss = sums[1];
   stats_.abs_power = sums[2];
@@ -776,8 +778,6 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
   }
   sums.stats = ContactStepStats{};
   const std::vector<Active>& block = blocks_[t].value;
-  sums.terms.resize(sums.summed);
-  std::size_t k = 0;
   ContactRecord* record = next_history_.data() + sums.first_record;
   for (const Active& c : block) {
     const ContactResult& r = c.result;
@@ -793,10 +793,9 @@ void ContactStage::sum_block(std::size_t t, FloeArrays& floes, bool replace) {
       else if (nz > lying && c.b < last) covered_[c.b] = 1;
     }
     sum_contact(c, floes, sums.stats);
-    if (in_sums(c)) sums.terms[k++] = {r.elastic_energy, r.friction_loss, r.abs_power, c.barrier ? r.force_on_b.x() : 0.0};
+    if (in_sums(c)) sums.sums.add({r.elastic_energy, r.friction_loss, r.abs_power, c.barrier ? r.force_on_b.x() : 0.0});
     if (keeps_record(c)) *record++ = c.record;
   }
-  sum_whole_chunks(sums.terms.data(), sums.first_place, sums.summed, places_, chunk_terms_.data());
 }
 
 void ContactStage::sum_contact(const Active& c, const FloeArrays& floes, ContactStepStats& stats) const {
@@ -896,19 +895,17 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
   };
   const std::size_t nb = blocks_.size();
   std::size_t places = 0;
-  for (std::size_t t = 0; t < nb; ++t) {
-    block_sums_[t].value.first_damping_place = places;
-    places += block_sums_[t].value.damped;
-  }
+  for (std::size_t t = 0; t < nb; ++t) places += block_sums_[t].value.damped;
   chunk_damping_.resize(sum_chunks(places));
+  for (std::size_t t = 0, place = 0; t < nb; ++t) {
+    const BlockSums& b = block_sums_[t].value;
+    b.damping.start(place, b.damped, places, chunk_damping_.data());
+    place += b.damped;
+  }
   auto block_terms = [&](std::size_t t) {
-    const std::vector<Active>& block = blocks_[t].value;
     const BlockSums& sums = block_sums_[t].value;
-    sums.damping.resize(sums.damped);
-    std::size_t k = 0;
-    for (const Active& c : block)
-      if (in_damping(c)) sums.damping[k++] = terms(c);
-    sum_whole_chunks(sums.damping.data(), sums.first_damping_place, sums.damped, places, chunk_damping_.data());
+    for (const Active& c : blocks_[t].value)
+      if (in_damping(c)) sums.damping.add(terms(c));
   };
   if (nb <= 1) {
     for (std::size_t t = 0; t < nb; ++t) block_terms(t);
@@ -919,8 +916,8 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
       block_terms(t);
   }
   const std::array<double, 2> sum = chunked_total(
-      nb, [&](std::size_t t) { return std::pair(block_sums_[t].value.damping.data(), block_sums_[t].value.damped); },
-      places, chunk_damping_.data());
+      nb, [&](std::size_t t) -> const ChunkedBlock<2>& { return block_sums_[t].value.damping; }, places,
+      chunk_damping_.data());
   return DampingLoss{sum[0], sum[1]};
 }
 

@@ -205,14 +205,12 @@ class ContactStage {
     std::size_t first_record = 0;      // where they go in next_history_
     // its contacts' counts and maxima, the first of each kept (the sums are the terms')
     ContactStepStats stats;
-    // the terms of the step's sums (sum_chunks) of its contacts that have any (in_sums):
+    // the step's sums (sum_chunks) over its contacts that have terms in them (in_sums):
     // elastic energy, friction loss, |power|, and the x-force on the barrier (0 for a pair of
-    // floes); and the place of its first among the step's
-    std::vector<std::array<double, 4>> terms;
-    std::size_t first_place = 0;
+    // floes)
+    ChunkedBlock<4> sums;
     // the same of DampingLoss (damping_loss_at, which is const: scratch)
-    mutable std::vector<std::array<double, 2>> damping;
-    mutable std::size_t first_damping_place = 0;
+    mutable ChunkedBlock<2> damping;
   };
   // a pair in reach that presses nowhere and keeps no spring leaves no record
   static bool keeps_record(const Active& c) { return c.result.pressed || c.record.tangential.squaredNorm() > 0.0; }
@@ -258,9 +256,8 @@ class ContactStage {
   std::vector<Padded<std::vector<Active>>> blocks_;
   std::vector<Padded<BlockSums>> block_sums_;
   // the step's sums over its contacts, in chunks of their places (sum_chunks, in_sums), so
-  // that the bits do not depend on the cut into blocks: the places at the last sum_forces,
-  // and the sums of the chunks (BlockSums::terms; the same of damping_loss_at's terms)
-  std::size_t places_ = 0;
+  // that the bits do not depend on the cut into blocks: the sums of the chunks the blocks
+  // hold whole (BlockSums::sums; the same of damping_loss_at's terms)
   std::vector<std::array<double, 4>> chunk_terms_;
   mutable std::vector<std::array<double, 2>> chunk_damping_;
   std::vector<std::uint8_t> covered_;  // per floe, from the last sum_forces (covered())

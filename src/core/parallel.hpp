@@ -114,47 +114,87 @@ double chunked_sum(std::size_t n, const Term& term) {
 }
 
 // The same over a sequence of `total` terms of N numbers each, cut into blocks of consecutive
-// places (one a thread, any cut). A block holding places [first, first + count) sums the
-// chunks lying wholly in it into chunks[c] ...
+// places (one a thread, any cut). Each block adds its terms in order: the chunks it holds
+// whole are summed as they come, into chunks[c], and the terms of the chunks its two ends cut
+// (fewer than sum_chunk at each end) are kept, for one thread to total them all after
+// (chunked_total). No pass over stored terms: on one thread a pile's sums cost what summing
+// them straight did.
 template <std::size_t N>
-void sum_whole_chunks(const std::array<double, N>* terms, std::size_t first, std::size_t count, std::size_t total,
-                      std::array<double, N>* chunks) {
-  const std::size_t end = first + count;
-  for (std::size_t c = (first + sum_chunk - 1) / sum_chunk; c * sum_chunk < end; ++c) {
-    const std::size_t chunk_end = std::min(total, (c + 1) * sum_chunk);
-    if (chunk_end > end) break;
-    std::array<double, N> s{};
-    for (std::size_t p = c * sum_chunk; p < chunk_end; ++p)
-      for (std::size_t v = 0; v < N; ++v) s[v] += terms[p - first][v];
-    chunks[c] = s;
+class ChunkedBlock {
+ public:
+  using Term = std::array<double, N>;
+  // the block's places are [first, first + count) of [0, total); chunks: sum_chunks(total)
+  void start(std::size_t first, std::size_t count, std::size_t total, Term* chunks) {
+    first_ = first;
+    end_ = first + count;
+    total_ = total;
+    chunks_ = chunks;
+    place_ = first;
+    carry_ = Term{};
+    head_.clear();
+    tail_.clear();
+    // the chunks lying wholly in the block, [begin, end) (the last one may be short)
+    const std::size_t begin = (first + sum_chunk - 1) / sum_chunk;
+    const std::size_t whole_end = end_ == total ? sum_chunks(total) : end_ / sum_chunk;
+    if (whole_end > begin) {
+      head_end_ = begin * sum_chunk;
+      tail_start_ = end_ == total ? end_ : whole_end * sum_chunk;
+    } else {
+      head_end_ = tail_start_ = end_;  // all in the head
+    }
   }
-}
-// ... and then one thread totals them, block by block in order: block(b) gives block b's
-// terms and count; the chunks cut by the blocks' ends are summed here, term by term
+  void add(const Term& term) {
+    if (place_ < head_end_) {
+      head_.push_back(term);
+    } else if (place_ >= tail_start_) {
+      tail_.push_back(term);
+    } else {
+      for (std::size_t v = 0; v < N; ++v) carry_[v] += term[v];
+      if ((place_ + 1) % sum_chunk == 0 || place_ + 1 == total_) {
+        chunks_[place_ / sum_chunk] = carry_;
+        carry_ = Term{};
+      }
+    }
+    ++place_;
+  }
+  std::size_t first() const { return first_; }
+  std::size_t end() const { return end_; }
+  std::size_t head_end() const { return head_end_; }
+  std::size_t tail_start() const { return tail_start_; }
+  const std::vector<Term>& head() const { return head_; }
+  const std::vector<Term>& tail() const { return tail_; }
+
+ private:
+  std::size_t first_ = 0, end_ = 0, total_ = 0, place_ = 0, head_end_ = 0, tail_start_ = 0;
+  Term* chunks_ = nullptr;
+  Term carry_{};
+  std::vector<Term> head_, tail_;  // the terms at [first_, head_end_) and [tail_start_, end_)
+};
+
+// the total of the blocks' terms in chunks: block(b) is block b's ChunkedBlock, the blocks in
+// order of their places, every place of [0, total) in one of them
 template <std::size_t N, class Block>
 std::array<double, N> chunked_total(std::size_t blocks, const Block& block, std::size_t total,
                                     const std::array<double, N>* chunks) {
   std::array<double, N> sum{}, carry{};
-  std::size_t first = 0;
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const auto [terms, count] = block(b);
-    const std::size_t end = first + count;
-    std::size_t p = first;
-    while (p < end) {
-      const std::size_t c = p / sum_chunk;
-      const std::size_t chunk_end = std::min(total, (c + 1) * sum_chunk);
-      if (p == c * sum_chunk && chunk_end <= end) {
-        for (std::size_t v = 0; v < N; ++v) sum[v] += chunks[c][v];
-        p = chunk_end;
-        continue;
-      }
-      if (p == c * sum_chunk) carry = {};
-      for (; p < std::min(chunk_end, end); ++p)
-        for (std::size_t v = 0; v < N; ++v) carry[v] += terms[p - first][v];
-      if (p == chunk_end)
-        for (std::size_t v = 0; v < N; ++v) sum[v] += carry[v];
+  std::size_t p = 0;
+  // a term of a chunk the blocks' ends cut, into its chunk's sum, which is added once whole
+  auto add = [&](const std::array<double, N>& term) {
+    for (std::size_t v = 0; v < N; ++v) carry[v] += term[v];
+    if (++p % sum_chunk == 0 || p == total) {
+      for (std::size_t v = 0; v < N; ++v) sum[v] += carry[v];
+      carry = {};
     }
-    first = end;
+  };
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const ChunkedBlock<N>& x = block(b);
+    for (const std::array<double, N>& term : x.head()) add(term);
+    if (x.head_end() < x.tail_start()) {  // (then both at chunks' starts, or the tail at the end)
+      for (std::size_t c = x.head_end() / sum_chunk; c * sum_chunk < x.tail_start(); ++c)
+        for (std::size_t v = 0; v < N; ++v) sum[v] += chunks[c][v];
+      p = x.tail_start();
+    }
+    for (const std::array<double, N>& term : x.tail()) add(term);
   }
   return sum;
 }

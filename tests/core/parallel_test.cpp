@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cmath>
-#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -50,10 +49,9 @@ TEST(ChunkedSum, HasTheSameBitsOnAnyThreadCount) {
 }
 
 TEST(ChunkedSum, BlocksCutAnywhereGiveTheSameBits) {
-  // 1000 terms of two numbers (the second the first's negative, times 3) cut into blocks:
-  // none, whole chunks, single terms, empty blocks, blocks within one chunk, a pseudo-random
-  // cut. Each block sums the chunks it holds whole, the total the rest: always the
-  // definition's bits
+  // 1000 terms of two numbers cut into blocks: none, whole chunks, single terms, empty
+  // blocks, blocks within one chunk, a pseudo-random cut. Each block sums the chunks it holds
+  // whole, the total the rest: always the definition's bits
   const std::size_t n = 1000;
   std::vector<std::array<double, 2>> x(n);
   std::vector<double> first(n), second(n);
@@ -78,15 +76,16 @@ TEST(ChunkedSum, BlocksCutAnywhereGiveTheSameBits) {
   cuts.push_back(random);
   for (std::size_t cut = 0; cut < cuts.size(); ++cut) {
     std::vector<std::array<double, 2>> chunks(sum_chunks(n), {1e300, 1e300});  // to be written
-    std::vector<std::pair<const std::array<double, 2>*, std::size_t>> blocks;
+    std::vector<ChunkedBlock<2>> blocks(cuts[cut].size());
     std::size_t at = 0;
-    for (const std::size_t count : cuts[cut]) {
-      sum_whole_chunks(x.data() + at, at, count, n, chunks.data());
-      blocks.emplace_back(x.data() + at, count);
-      at += count;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      blocks[b].start(at, cuts[cut][b], n, chunks.data());
+      for (std::size_t i = at; i < at + cuts[cut][b]; ++i) blocks[b].add(x[i]);
+      at += cuts[cut][b];
     }
     ASSERT_EQ(at, n);
-    const std::array<double, 2> total = chunked_total(blocks.size(), [&](std::size_t b) { return blocks[b]; }, n, chunks.data());
+    const std::array<double, 2> total =
+        chunked_total(blocks.size(), [&](std::size_t b) -> const ChunkedBlock<2>& { return blocks[b]; }, n, chunks.data());
     EXPECT_EQ(total[0], in_chunks(first)) << "cut " << cut;
     EXPECT_EQ(total[1], in_chunks(second)) << "cut " << cut;
   }
