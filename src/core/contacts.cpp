@@ -91,25 +91,6 @@ double turn_between(const Eigen::Vector4d& c, const Eigen::Vector4f& q0, double 
   return 2.0 * r1 * d.norm();
 }
 
-// values[k] = values[from(k)] for every k < count where from(k) != not_listed, else `none`,
-// in place. from is increasing where listed, so a value moving down (from(k) > k) is read
-// from a place whose own value moves down too (from(from(k)) > from(k)), and the moves down,
-// made upward, read each place before it is written; the moves up, made downward, likewise;
-// the places with nothing to take are written last
-template <class T, class From>
-void move_in_place(std::vector<T>& values, std::size_t count, const From& from, const T& none) {
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t f = from(k);
-    if (f != not_listed && f > k) values[k] = values[f];
-  }
-  for (std::size_t k = count; k-- > 0;) {
-    const std::uint32_t f = from(k);
-    if (f != not_listed && f < k) values[k] = values[f];
-  }
-  for (std::size_t k = 0; k < count; ++k)
-    if (from(k) == not_listed) values[k] = none;
-}
-
 }  // namespace
 
 void ContactStage::pairs_relisted(const FloeArrays& floes) {
@@ -122,7 +103,7 @@ void ContactStage::pairs_relisted(const FloeArrays& floes) {
   // no cost worth skipping)
   if (!(shape_.r1 > 0.0)) return;
   if (separation_.size() < listed) separation_.resize(listed, Vec3::Zero());
-  move_in_place(separation_, listed, from, Vec3(Vec3::Zero()));
+  move_to_new_places(separation_, listed, from, Vec3(Vec3::Zero()), [](std::size_t, Vec3&) {}, outside_separation_);
   separation_.resize(listed);
   const std::size_t n = floes.size();
   const bool same_floes = rebuild_orientation_.size() == n;
@@ -145,13 +126,15 @@ void ContactStage::pairs_relisted(const FloeArrays& floes) {
       turn[i] = turn_between(now.cast<double>(), q0[i], r1);
       q0[i] = now;
     });
-    for (std::size_t k = 0; k < listed; ++k) {
-      const std::uint32_t f = from(k);
-      if (f == not_listed || !(apart_[f].spare > 0.0f)) continue;
-      const CandidatePair& p = neighbours_.pair(k);
-      apart_[f].turned = static_cast<float>(static_cast<double>(apart_[f].turned) + turn[p.a] + turn[p.b] + margin);
-    }
-    move_in_place(apart_, listed, from, ApartPair{});
+    const NeighbourList& list = neighbours_;
+    move_to_new_places(
+        apart_, listed, from, ApartPair{},
+        [&](std::size_t k, ApartPair& proof) {
+          if (!(proof.spare > 0.0f)) return;
+          const CandidatePair& p = list.pair(k);
+          proof.turned = static_cast<float>(static_cast<double>(proof.turned) + turn[p.a] + turn[p.b] + margin);
+        },
+        outside_apart_);
   } else {
     std::fill(apart_.begin(), apart_.begin() + static_cast<std::ptrdiff_t>(listed), ApartPair{});
     rebuild_orientation_.resize(n);

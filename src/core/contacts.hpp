@@ -297,6 +297,10 @@ class ContactStage {
     float turned = 0.0f;  // m, r1 (||R_a,then - R_a,0|| + the same of b), plus that margin
   };
   std::vector<ApartPair> apart_;
+  // each thread's copies of the numbers its places take from outside its stretch, as a
+  // rebuild moves them (pairs_relisted)
+  std::vector<Padded<std::vector<Vec3>>> outside_separation_;
+  std::vector<Padded<std::vector<ApartPair>>> outside_apart_;
   std::vector<Eigen::Vector4f> rebuild_orientation_;
   // this step's, per floe (floes_of_block, where per_floe_): the axis, and 2 r1 |q - q_0|, m
   // (ApartPair)

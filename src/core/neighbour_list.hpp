@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/broad_phase.hpp"
+#include "core/parallel.hpp"
 #include "core/vec.hpp"
 
 namespace pancake {
@@ -78,5 +79,55 @@ class NeighbourList {
   int skipped_ = 0;                     // tests skipped in a row
   std::uint64_t tests_skipped_ = 0;
 };
+
+// What a caller keeps for each listed pair, moved to the pairs' places after a rebuild
+// (from(k): NeighbourList::listed_before): values[k] = values[from(k)] for every k < count
+// where from(k) != not_listed, else `none`, in place, after touch(k, values[from(k)]) for
+// each listed k. from is increasing where listed, so a value moving down (from(k) > k) is
+// read from a place whose own value moves down too (from(from(k)) > from(k)), and the moves
+// down, made upward, read each place before it is written; the moves up, made downward,
+// likewise; the places with nothing to take are written last. On the threads: each takes a
+// stretch [k0, k1) of the places, touches the values its places take (each value is taken by
+// one place at most) and copies those that lie outside its stretch: from below it for its
+// first few places (moves up), from above it for its last few (moves down), as many as the
+// list's shift at each end. Once all have, each moves its own stretch as above, reading the
+// copies for the values from outside. outside: each thread's copies (scratch). (At a pile's
+// rebuild the pairs' numbers lie in the caches of the threads that found them: moved by one
+// thread, they were 1% of the pile's step.)
+template <class T, class From, class Touch>
+void move_to_new_places(std::vector<T>& values, std::size_t count, const From& from, const T& none, const Touch& touch,
+                        std::vector<Padded<std::vector<T>>>& outside) {
+  const int threads = count >= parallel_min_floes ? max_threads() : 1;
+  if (static_cast<int>(outside.size()) < threads) outside.resize(static_cast<std::size_t>(threads));
+  T* v = values.data();
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const std::size_t t = static_cast<std::size_t>(thread_index()), nt = static_cast<std::size_t>(thread_count());
+    const std::size_t k0 = count * t / nt, k1 = count * (t + 1) / nt;
+    std::vector<T>& copies = outside[t].value;
+    copies.clear();
+    std::size_t from_below = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t f = from(k);
+      if (f == not_listed) continue;
+      touch(k, v[f]);
+      if (f < k0) ++from_below;
+      if (f < k0 || f >= k1) copies.push_back(v[f]);
+    }
+#pragma omp barrier
+    std::size_t above = from_below;  // the copies from above, in order of the places
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t f = from(k);
+      if (f != not_listed && f > k) v[k] = f >= k1 ? copies[above++] : v[f];
+    }
+    std::size_t below = from_below;  // the copies from below, in reverse
+    for (std::size_t k = k1; k-- > k0;) {
+      const std::uint32_t f = from(k);
+      if (f != not_listed && f < k) v[k] = f < k0 ? copies[--below] : v[f];
+    }
+    for (std::size_t k = k0; k < k1; ++k)
+      if (from(k) == not_listed) v[k] = none;
+  }
+}
 
 }  // namespace pancake

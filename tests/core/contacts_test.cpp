@@ -269,14 +269,14 @@ TEST(ContactHistory, FindRecordFromAnyHintIsTheLowerBound) {
 // 0.35), the upper one offset by half a spacing and lifted by `lift`: velocities of up to
 // `speed` (0.4 of it vertically), axes tilted by up to `tilt`, spins scaled by `spin`; floe 7
 // fixed
-Scene two_layers(double diameter, double spacing, double lift, double speed, double tilt, double spin) {
+Scene two_layers(double diameter, double spacing, double lift, double speed, double tilt, double spin, int side = 6) {
   Scene s = contact_scene(0.25, 0.35, 1.0);
   s.floes.diameter = diameter;
   s.gravity = GravityConfig{};
   for (int layer = 0; layer < 2; ++layer)
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) {
-        const double k = 6 * j + i + 50 * layer;
+    for (int i = 0; i < side; ++i)
+      for (int j = 0; j < side; ++j) {
+        const double k = side * j + i + 50 * side * layer / 6;
         const Vec3d p{5.0 + spacing * (i + 0.5 * layer), 2.0 + spacing * (j + 0.5 * layer), lift * layer};
         const Vec3d v{speed * std::sin(k), speed * std::cos(1.3 * k), 0.4 * speed * std::sin(0.4 * k)};
         const Vec3d n{tilt * std::sin(2.1 * k), tilt * std::cos(0.7 * k), 1.0};
@@ -362,6 +362,38 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
   EXPECT_EQ(checking.contact_stage()->pairs_skipped(), 0u);
   EXPECT_GT(skipping.contact_stage()->pairs_skipped(), 5000u);
   EXPECT_GT(pressed, 1000u);
+}
+
+TEST(ContactStage, ProofsKeptThroughRebuildsOnTheThreadsAreOneThreadsProofs) {
+  // The rebuild moves each kept pair's proof and closest direction to its new place, each
+  // thread a stretch of the list, with copies of what its places take from the others'
+  // stretches. Two layers of 392 tilted, spinning disks thrown at one another (about 1500
+  // listed pairs, ten rebuilds in 150 steps): on 2, 3 and 7 threads the same pairs skipped
+  // at every step as on one, and the same bits
+  auto layers = [] { return two_layers(1.0, 1.1, 0.17, 0.6, 0.08, 2.0, 14); };
+  if (!ScopedThreads::runs(2)) GTEST_SKIP() << "built without OpenMP: one thread only";
+  for (int threads : {2, 3, 7}) {
+    World one(layers()), many(layers());
+    std::uint64_t rebuilds = 0;
+    for (int step = 0; step < 150; ++step) {
+      {
+        const ScopedThreads use(1);
+        one.step();
+      }
+      {
+        const ScopedThreads use(threads);
+        many.step();
+      }
+      ASSERT_EQ(many.contact_stage()->pairs_skipped(), one.contact_stage()->pairs_skipped())
+          << "step " << step << ", " << threads << " threads";
+      for (std::size_t i = 0; i < one.floes().size(); ++i)
+        ASSERT_EQ(many.floes().position[i], one.floes().position[i]) << "floe " << i << ", step " << step;
+      rebuilds = one.contact_stage()->neighbours().rebuilds();
+    }
+    EXPECT_GT(one.contact_stage()->neighbours().listed_count(), 4 * parallel_min_floes);
+    EXPECT_GE(rebuilds, 10u);
+    EXPECT_GT(one.contact_stage()->pairs_skipped(), 20000u);
+  }
 }
 
 // a contact stage for the paper's floes (1 m by 167 mm, k_n = 167 kN/m, an 8 degree face

@@ -11,6 +11,8 @@
 #include <limits>
 #include <random>
 
+#include "test_support.hpp"
+
 namespace pancake {
 namespace {
 
@@ -138,6 +140,50 @@ TEST(NeighbourList, EachPairKnowsItsPlaceInTheListBeforeARebuildOfTheSameFloes) 
   EXPECT_GT(rebuilds, 10);
   EXPECT_GT(kept, 10 * new_pairs);  // most pairs outlive a rebuild, some are new at each
   EXPECT_GT(new_pairs, rebuilds);
+}
+
+TEST(NeighbourList, WhatIsKeptPerPairMovesToTheNewPlacesOnAnyThreadCount) {
+  // 20 000 old places and a new list that drops some pairs and takes in others, in runs of up
+  // to 400 (so the values shift far across the threads' stretches, both ways): moved in place
+  // on 1, 2, 3 and 7 threads, every place holds what it takes from its old place (or
+  // `none`), and each taken value was touched once before it moved. Eight such lists: a
+  // thread that read another's stretch after the copies would read it before or after its
+  // owner moved it, as the threads happen to run, so one list could miss it
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::uint32_t> from;
+    std::uint32_t old = 0;
+    const std::uint32_t old_count = 20000;
+    while (old < old_count) {
+      const int run = static_cast<int>(rng() % 400) + 1;
+      switch (rng() % 3) {
+        case 0:  // kept
+          for (int r = 0; r < run && old < old_count; ++r) from.push_back(old++);
+          break;
+        case 1:  // dropped
+          old += static_cast<std::uint32_t>(run);
+          break;
+        default:  // new
+          for (int r = 0; r < run; ++r) from.push_back(not_listed);
+      }
+    }
+    const std::size_t count = from.size();
+    std::vector<double> start(std::max<std::size_t>(count, old_count));
+    for (std::size_t k = 0; k < start.size(); ++k) start[k] = static_cast<double>(k) + 0.5;
+    std::vector<double> expected(count);
+    for (std::size_t k = 0; k < count; ++k) expected[k] = from[k] == not_listed ? -1.0 : 1000.0 * start[from[k]];
+    for (int threads : {1, 2, 3, 7}) {
+      if (!testing::ScopedThreads::runs(threads)) continue;
+      const testing::ScopedThreads use(threads);
+      std::vector<double> values = start;
+      std::vector<Padded<std::vector<double>>> copies;
+      move_to_new_places(
+          values, count, [&](std::size_t k) { return from[k]; }, -1.0, [](std::size_t, double& v) { v *= 1000.0; },
+          copies);
+      values.resize(count);
+      EXPECT_EQ(values, expected) << "list " << seed << ", " << threads << " threads";
+    }
+  }
 }
 
 TEST(NeighbourList, FloesCrossingTheSeamDoNotRebuildIt) {
