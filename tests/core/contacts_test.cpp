@@ -367,7 +367,7 @@ TEST(ContactStage, PairsProvenApartSkipTheNarrowPhaseAndKeepTheBits) {
 TEST(ContactStage, ProofsKeptThroughRebuildsOnTheThreadsAreOneThreadsProofs) {
   // The rebuild moves each kept pair's proof and closest direction to its new place, each
   // thread a stretch of the list, with copies of what its places take from the others'
-  // stretches. Two layers of 392 tilted, spinning disks thrown at one another (about 1500
+  // stretches. 392 tilted, spinning disks in two layers, thrown at one another (about 1000
   // listed pairs, ten rebuilds in 150 steps): on 2, 3 and 7 threads the same pairs skipped
   // at every step as on one, and the same bits
   auto layers = [] { return two_layers(1.0, 1.1, 0.17, 0.6, 0.08, 2.0, 14); };
