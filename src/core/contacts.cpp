@@ -683,19 +683,15 @@ void ContactStage::sum_forces(FloeArrays& floes, bool replace) {
   const std::size_t nb = blocks_.size();
   const std::size_t n = floes.size();
   covered_.resize(track_covered_ ? n : 0);
-  std::size_t kept = 0, places = 0;
+  std::size_t kept = 0;
   for (std::size_t t = 0; t < nb; ++t) {
     block_sums_[t].value.first_record = kept;
     kept += block_sums_[t].value.kept;
-    places += block_sums_[t].value.summed;
   }
   next_history_.resize(kept);
-  chunk_terms_.resize(sum_chunks(places));
-  for (std::size_t t = 0, place = 0; t < nb; ++t) {
-    BlockSums& b = block_sums_[t].value;
-    b.sums.start(place, b.summed, places, chunk_terms_.data());
-    place += b.summed;
-  }
+  const std::size_t places = start_chunked_blocks(
+      nb, [&](std::size_t t) { return block_sums_[t].value.summed; },
+      [&](std::size_t t) -> ChunkedBlock<4>& { return block_sums_[t].value.sums; }, chunk_terms_);
   if (nb == 1 || n < parallel_min_floes) {
     for (std::size_t t = 0; t < nb; ++t) sum_block(t, floes, replace);
   } else {
@@ -877,14 +873,9 @@ ContactStage::DampingLoss ContactStage::damping_loss_at(const Velocities& veloci
     return std::array<double, 2>{h * 0.5 * (r.damping_step_loss + rate), h * 0.5 * (3.0 * rate - r.damping_step_loss)};
   };
   const std::size_t nb = blocks_.size();
-  std::size_t places = 0;
-  for (std::size_t t = 0; t < nb; ++t) places += block_sums_[t].value.damped;
-  chunk_damping_.resize(sum_chunks(places));
-  for (std::size_t t = 0, place = 0; t < nb; ++t) {
-    const BlockSums& b = block_sums_[t].value;
-    b.damping.start(place, b.damped, places, chunk_damping_.data());
-    place += b.damped;
-  }
+  const std::size_t places = start_chunked_blocks(
+      nb, [&](std::size_t t) { return block_sums_[t].value.damped; },
+      [&](std::size_t t) -> ChunkedBlock<2>& { return block_sums_[t].value.damping; }, chunk_damping_);
   auto block_terms = [&](std::size_t t) {
     const BlockSums& sums = block_sums_[t].value;
     for (const Active& c : blocks_[t].value)

@@ -231,7 +231,7 @@ class ContactStage {
   // block t's floes: forces and torques (cleared first where `replace`) from the earlier
   // blocks' contacts that reach them and from its own, and covered_; its records into
   // next_history_, its counts and maxima into block_sums_[t], each contact's terms of the
-  // step's sums, and the sums of the chunks of them it holds whole (sum_whole_chunks)
+  // step's sums, and the sums of the chunks of them it holds whole (ChunkedBlock)
   void sum_block(std::size_t t, FloeArrays& floes, bool replace);
   // contact c's counts and maxima into stats
   void sum_contact(const Active& c, const FloeArrays& floes, ContactStepStats& stats) const;

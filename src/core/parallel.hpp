@@ -171,6 +171,21 @@ class ChunkedBlock {
   std::vector<Term> head_, tail_;  // the terms at [first_, head_end_) and [tail_start_, end_)
 };
 
+// blocks 0 .. blocks - 1 started one after another, block(b) (its ChunkedBlock) with count(b)
+// terms, and chunks sized for all of them; returns the terms' total count
+template <std::size_t N, class Count, class Block>
+std::size_t start_chunked_blocks(std::size_t blocks, const Count& count, const Block& block,
+                                 std::vector<std::array<double, N>>& chunks) {
+  std::size_t total = 0;
+  for (std::size_t b = 0; b < blocks; ++b) total += count(b);
+  chunks.resize(sum_chunks(total));
+  for (std::size_t b = 0, first = 0; b < blocks; ++b) {
+    block(b).start(first, count(b), total, chunks.data());
+    first += count(b);
+  }
+  return total;
+}
+
 // the total of the blocks' terms in chunks: block(b) is block b's ChunkedBlock, the blocks in
 // order of their places, every place of [0, total) in one of them
 template <std::size_t N, class Block>
