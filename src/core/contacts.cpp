@@ -250,12 +250,25 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     return turned_a;
   };
   auto axis = [&](std::uint32_t i) { return per_floe ? axis_of_floe[i] : floe_axis(floes.orientation[i]); };
+  // each pair's record of the last step, if it has one: its place in history_. The pairs come
+  // in key order, as the records are, so each is found from where the last one was
+  std::size_t hint = 0;
+  auto last_record = [&](std::uint32_t a, std::uint32_t key_b) {
+    ContactRecord key;
+    key.key_a = floes.key[a];
+    key.key_b = key_b;
+    const auto h = find_record(history_, key, hint);
+    hint = static_cast<std::size_t>(h - history_.begin());
+    return h != history_.end() && h->key_a == key.key_a && h->key_b == key_b ? static_cast<std::uint32_t>(hint)
+                                                                               : no_record;
+  };
   auto pair_contact = [&](const CandidatePair& p) {
     if (floes.fixed[p.a] && floes.fixed[p.b]) return;
     if (spheres) {
       const ContactGeometry g = sphere_sphere_contact(floes.position[p.a], shifted_in_y(floes.position[p.b], p.shift_y),
                                                       shape_.r2, shape_.r2);
-      if (g.touching) out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
+      if (g.touching)
+        out.emplace_back(p.a, p.b, last_record(p.a, floes.key[p.b]), false, p.shift_y, g, ContactResult{}, ContactRecord{});
       return;
     }
     ApartPair& apart = apart_[p.listed];
@@ -276,9 +289,15 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
     }
     const CoreDisk da{ca, axis(p.a), shape_.r1};
     const CoreDisk db{cb, axis(p.b), shape_.r1};
-    const ContactGeometry g = floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed]);
+    // the closest points' search starts from where they were at the last step, if the pair
+    // kept a record of them
+    const std::uint32_t last = last_record(p.a, floes.key[p.b]);
+    Vec3 start = Vec3::Zero();
+    if (last != no_record) start = history_[last].closest.cast<double>();
+    const ContactGeometry g =
+        floe_floe_contact(da, shape_.r2, db, shape_.r2, parallel_cos_, &separation_[p.listed], &start);
     if (g.touching) {
-      out.emplace_back(p.a, p.b, false, p.shift_y, g, ContactResult{}, ContactRecord{});
+      out.emplace_back(p.a, p.b, last, false, p.shift_y, g, ContactResult{}, ContactRecord{});
     } else if (skip_apart_) {
       // (g.distance: the core disks' distance or a lower bound on it; 0 where not computed)
       const double spare = g.distance - apart_distance - apart_margin;
@@ -301,7 +320,7 @@ void ContactStage::find_block(const FloeArrays& floes, std::uint32_t first, std:
         floes.position[a].x() + shape_.outer_radius() > *barrier_x_) {
       const CoreDisk da{floes.position[a], spheres ? floe_axis(floes.orientation[a]) : axis(a), shape_.r1};
       const ContactGeometry g = floe_barrier_contact(da, shape_.r2, *barrier_x_, parallel_cos_);
-      if (g.touching) out.emplace_back(a, 0u, true, 0.0, g, ContactResult{}, ContactRecord{});
+      if (g.touching) out.emplace_back(a, 0u, last_record(a, barrier_key), true, 0.0, g, ContactResult{}, ContactRecord{});
     }
   }
 }
@@ -339,8 +358,7 @@ std::vector<ContactRecord>::const_iterator find_record(const std::vector<Contact
 }
 
 template <class Velocities>
-void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt,
-                                    std::size_t& hint) {
+void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt) {
   const ContactGeometry& g = c.geometry;
   ContactResult& r = c.result;
   r = ContactResult{};
@@ -351,17 +369,18 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
   rec = ContactRecord{};
   rec.key_a = key_a;
   rec.key_b = key_b;
-  // last step's record of this pair: the history is sorted by keys, as the contacts are
-  const auto h = find_record(history_, rec, hint);
-  hint = static_cast<std::size_t>(h - history_.begin());
+  // last step's record of this pair (find_block found it)
   std::uint64_t was_touching = 0;
   Vec3 tangential = Vec3::Zero();
   double twist = 0.0;
-  if (h != history_.end() && h->key_a == key_a && h->key_b == key_b) {
-    was_touching = h->touching;
-    tangential = h->tangential;
-    twist = h->twist;
+  if (c.last != no_record) {
+    const ContactRecord& h = history_[c.last];
+    was_touching = h.touching;
+    tangential = h.tangential;
+    twist = h.twist;
   }
+  // where the core disks' closest points were found, the next step's search starts there
+  if (!c.barrier && shape_.r1 > 0.0 && g.share > 0.0 && !g.cores_intersect) rec.closest = g.single.normal.cast<float>();
 
   const Vec3 ca = floes.position[c.a];
   Vec3 va, wa;
@@ -585,10 +604,9 @@ void ContactStage::evaluate_block(std::size_t t, const FloeArrays& floes, const 
   sums.cross.clear();
   sums.kept = sums.summed = sums.damped = 0;
   const std::uint32_t end = block_floes_[t + 1];
-  std::size_t hint = 0;
   for (std::size_t k = 0; k < block.size(); ++k) {
     Active& c = block[k];
-    evaluate_contact(c, floes, velocities, dt, hint);
+    evaluate_contact(c, floes, velocities, dt);
     if (!c.barrier && c.b >= end) sums.cross.push_back(static_cast<std::uint32_t>(k));
     if (keeps_record(c)) ++sums.kept;
     if (in_sums(c)) ++sums.summed;
@@ -837,6 +855,7 @@ void ContactStage::floes_reordered(const std::vector<std::uint32_t>& old_keys, c
       // turn about); the face points' bits change halves
       std::swap(r.key_a, r.key_b);
       r.tangential = -r.tangential;
+      r.closest = -r.closest;
       r.touching = (old.touching & ~((half << face_bit_b) | half)) | ((old.touching & half) << face_bit_b) |
                    ((old.touching >> face_bit_b) & half);
     }

@@ -33,6 +33,10 @@ struct ContactRecord {
   // N, the contact's tangential spring: its force on b (Eigen does not zero on construction: we do)
   Vec3 tangential = Vec3::Zero();
   double twist = 0.0;  // N m, its twisting spring: the moment on b about the contact normal
+  // the single point's closest direction (a toward b) at the last step, where the core disks'
+  // closest points were found (else zero): the next step's search starts from it
+  // (disk_disk_closest). Floats: it only places the start
+  Eigen::Vector3f closest = Eigen::Vector3f::Zero();
 };
 
 // records in order of (key_a, key_b), as the history keeps them
@@ -156,18 +160,18 @@ class ContactStage {
   };
   struct Active {
     std::uint32_t a, b;  // slots; b unused for the barrier
+    std::uint32_t last;  // its record of the last step in history_, or no_record
     bool barrier;
     double shift_y;
     ContactGeometry geometry;
     ContactResult result;
     ContactRecord record;  // what the contact carries to the next step
   };
-  // the forces of contact c into its result and its record; hint: where the last contact
-  // this thread evaluated found its record (contacts and records are both in key order, so the
-  // next one is usually just after it)
+  static constexpr std::uint32_t no_record = ~std::uint32_t{0};
+  // the forces of contact c into its result and its record (from last step's, c.last);
   // velocities(i, v, w): floe i's velocity and angular velocity at the force evaluation
   template <class Velocities>
-  void evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt, std::size_t& hint);
+  void evaluate_contact(Active& c, const FloeArrays& floes, const Velocities& velocities, double dt);
   template <class Velocities>
   void evaluate_blocks(const FloeArrays& floes, const Velocities& velocities, double dt);
   template <class Velocities>

@@ -164,6 +164,35 @@ bool rim_downhill(const Rim& rim, const CoreDisk& other, RimPoint& out) {
   return false;
 }
 
+// the local minimum of d2 reached by Newton's steps from the rim's first direction, without a
+// bracket: for a start near it (the pair's closest direction at the last step, a contact's
+// point moves little in a step), two or three points of the rim instead of the walk's five or
+// six. False where a step is not downhill toward a minimum or is long (a start far from any),
+// or where the steps do not settle; the caller then searches as without the start
+bool rim_newton(const Rim& rim, const CoreDisk& other, RimPoint& out) {
+  // the same stop as refine_rim's: after a step under 1e-5 m along the rim, the point is within
+  // ~1e-10 m of the minimum
+  const double newton_tol = 1e-5 / rim.r;
+  constexpr double longest = 0.25;  // rad: a minimum farther than this is left to the walk
+  Eigen::Vector2d x(1.0, 0.0);
+  RimPoint at_x = rim_point(rim, 1.0, 0.0, other);
+  for (int it = 0; it < 6; ++it) {
+    if (at_x.slope == 0.0) break;
+    if (!(at_x.curvature > 0.0)) return false;
+    const double step = -at_x.slope / at_x.curvature;
+    if (!(std::abs(step) < longest)) return false;
+    x = (x + step * Eigen::Vector2d(-x.y(), x.x())).normalized();
+    at_x = rim_point(rim, x.x(), x.y(), other);
+    if (std::abs(step) < newton_tol) {
+      out = at_x;
+      return true;
+    }
+  }
+  if (at_x.slope != 0.0) return false;
+  out = at_x;
+  return true;
+}
+
 // closest pair between the whole rim and the other disk: refine every bracket where d2 turns
 // from falling to rising (usually one or two)
 RimPoint rim_global(const Rim& rim, const CoreDisk& other) {
@@ -291,7 +320,7 @@ Vec3 point_disk_closest(const Vec3& p, const CoreDisk& d) {
   return d.centre + (d.r1 / std::sqrt(rho2)) * w;
 }
 
-ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world) {
+ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world, const Vec3* start) {
   // work about a's centre: floe positions reach hundreds of metres, the geometry is ~1 m
   const Vec3 origin = a_world.centre;
   const CoreDisk a{Vec3::Zero(), a_world.axis, a_world.r1};
@@ -324,6 +353,11 @@ ClosestPoints disk_disk_closest(const CoreDisk& a_world, const CoreDisk& b_world
   if (rim_over_face(b, a, sin_ab, low, under) && proven_closest(a, b, under, low))
     return pair(under, low);
 
+  // from the pair's last closest direction, where given: a's rim point farthest along it
+  if (start && start->squaredNorm() > 0.0) {
+    RimPoint near;
+    if (rim_newton(make_rim(a, *start), b, near) && proven_closest(a, b, near.p, near.q)) return pair(near.p, near.q);
+  }
   const Vec3 delta = b.centre - a.centre;
   const Rim rim_a = make_rim(a, delta);
   RimPoint near;
@@ -349,7 +383,7 @@ ClosestPoints disk_plane_closest(const CoreDisk& a, double plane_x) {
 }
 
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
-                                  double parallel_cos, Vec3* separation) {
+                                  double parallel_cos, Vec3* separation, const Vec3* start) {
   ContactGeometry g;
   const double reach = r2a + r2b;
   const Vec3 delta = b.centre - a.centre;
@@ -456,7 +490,7 @@ ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk&
     }
   }
   if (g.share > 0.0) {
-    const ClosestPoints cp = disk_disk_closest(a, b);
+    const ClosestPoints cp = disk_disk_closest(a, b, start);
     g.distance = cp.distance;
     const double scale = a.r1 + b.r1 + reach;
     Vec3 n;

@@ -29,8 +29,12 @@ struct ClosestPoints {
 };
 
 // closest points between two filled disks, every configuration (rim-rim, rim-face,
-// face-face, coplanar, perpendicular, coaxial, intersecting)
-ClosestPoints disk_disk_closest(const CoreDisk& a, const CoreDisk& b);
+// face-face, coplanar, perpendicular, coaxial, intersecting). start, if given and not zero: a
+// unit direction from a toward b near the closest one (the pair's at the last step), from
+// which the search along a's rim begins. A point found from it is taken only when proven
+// closest, as every other: the start changes the points only within the search's tolerance
+// (~1e-10 m), and a start far off costs a few points of the rim, never a wrong answer
+ClosestPoints disk_disk_closest(const CoreDisk& a, const CoreDisk& b, const Vec3* start = nullptr);
 
 // point of the filled disk d closest to p
 Vec3 point_disk_closest(const Vec3& p, const CoreDisk& d);
@@ -101,8 +105,9 @@ inline double pressing_distance(double r2a, double r2b) {
   return std::sqrt(reach * reach + window * window);
 }
 
+// start, if given: disk_disk_closest's, for the closest points
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
-                                  double parallel_cos, Vec3* separation = nullptr);
+                                  double parallel_cos, Vec3* separation = nullptr, const Vec3* start = nullptr);
 
 // The same for spheres (floes with r1 = 0, pancake's sphere limit): the closest points are the
 // centres, so neither axis is needed. For a pair that touches it returns what

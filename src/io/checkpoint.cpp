@@ -162,11 +162,14 @@ void put_history(Writer& w, const std::vector<ContactRecord>& h) {
     w.u64(c.touching);
     w.vec(c.tangential);
     w.f64(c.twist);
+    for (int k = 0; k < 3; ++k) w.u32(std::bit_cast<std::uint32_t>(c.closest[k]));
   }
 }
 
-std::vector<ContactRecord> get_history(Reader& r) {
-  constexpr std::size_t record_bytes = 4 + 4 + 8 + 24 + 8;
+// with_closest: version 7 on; before, a record had no closest direction (a restored run's
+// first step then searched without it)
+std::vector<ContactRecord> get_history(Reader& r, bool with_closest) {
+  const std::size_t record_bytes = 4 + 4 + 8 + 24 + 8 + (with_closest ? 12 : 0);
   const std::size_t n = r.count(record_bytes);
   std::vector<ContactRecord> h(n);
   for (ContactRecord& c : h) {
@@ -175,6 +178,8 @@ std::vector<ContactRecord> get_history(Reader& r) {
     c.touching = r.u64();
     c.tangential = r.vec();
     c.twist = r.f64();
+    if (with_closest)
+      for (int k = 0; k < 3; ++k) c.closest[k] = std::bit_cast<float>(r.u32());
   }
   return h;
 }
@@ -259,7 +264,7 @@ CheckpointState decode_checkpoint(std::string_view bytes, const std::string& sou
   s.world.next_id = r.u32();
   s.world.floes = get_floes(r, version >= 6, s.world.next_id);
   s.world.ledger = get_ledger(r);
-  s.world.contact_history = get_history(r);
+  s.world.contact_history = get_history(r, version >= 7);
   s.world.inflow_rng = r.u64();
   s.world.next_inflow = r.f64();
   s.series_text = r.str();

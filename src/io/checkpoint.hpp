@@ -19,10 +19,13 @@ namespace pancake {
 
 // 3: the ledger keeps the dashpot loss of the next half kick; 4: one tangential spring and
 // 64 point bits per contact (the face manifold of fixed points); 5: the barrier overrun tally;
-// 6: each floe's key and the next key (the floes in space order, FloeArrays). Versions 4 and 5
-// are still read: their floes are in id order and their contacts keyed by ids, which are
-// then the keys; a version 4 tally starts at zero where it resumes (the physics is the same)
-inline constexpr std::uint32_t checkpoint_version = 6;
+// 6: each floe's key and the next key (the floes in space order, FloeArrays); 7: each
+// contact's closest direction, where its search starts at the next step. Versions 4 to 6
+// are still read: the floes of 4 and 5 are in id order and their contacts keyed by ids, which
+// are then the keys; a version 4 tally starts at zero where it resumes; a contact of 4 to 6
+// searches its first step's closest points without a start (the same physics, not the same
+// bits as a run that had not stopped)
+inline constexpr std::uint32_t checkpoint_version = 7;
 
 struct CheckpointState {
   // the scene it belongs to: a resumed run refuses another scene

@@ -442,8 +442,12 @@ BENCHMARK(BM_WorldStep_Checkpoint)->Arg(2)->Iterations(1500)->UseRealTime()->Uni
 
 // The narrow phase over every candidate pair of a checkpoint's state (PANCAKE_BENCH_RUN and
 // PANCAKE_BENCH_SCENE as above): the pairs within reach, each with its own separation hint as
-// the contact stage keeps them (filled by a first pass, outside the timing); items = pairs
+// the contact stage keeps them (filled by a first pass, outside the timing); items = pairs.
+// Arg 1: each pair's closest-point search also starts from its closest direction, as the
+// contact stage starts it from the last step's record; here the first pass's direction at this
+// very state, so the best case of that start (a step moves it a little)
 void BM_Narrow_Checkpoint(benchmark::State& state) {
+  const bool warm = state.range(0) == 1;
   const std::unique_ptr<World> loaded = checkpoint_world(state);
   if (!loaded) return;
   World& world = *loaded;
@@ -455,24 +459,29 @@ void BM_Narrow_Checkpoint(benchmark::State& state) {
   list.find_pairs(f.position, f.id, pairs);
   const double parallel_cos = face_parallel_cos_for(scene.contact->face_angle, s);
   std::vector<Vec3> separation(pairs.size(), Vec3::Zero());
+  std::vector<Vec3> closest(pairs.size(), Vec3::Zero());
   std::int64_t touching = 0;
-  auto pass = [&] {
+  auto pass = [&](bool first) {
     touching = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const CandidatePair& p = pairs[k];
       const CoreDisk da{f.position[p.a], floe_axis(f.orientation[p.a]), s.r1};
       const CoreDisk db{shifted_in_y(f.position[p.b], p.shift_y), floe_axis(f.orientation[p.b]), s.r1};
-      const ContactGeometry g = floe_floe_contact(da, s.r2, db, s.r2, parallel_cos, &separation[k]);
+      const ContactGeometry g =
+          floe_floe_contact(da, s.r2, db, s.r2, parallel_cos, &separation[k], warm ? &closest[k] : nullptr);
+      // (as ContactStage keeps it: where the core disks' closest points were found)
+      if (first && g.share > 0.0 && !g.cores_intersect) closest[k] = g.single.normal;
       touching += g.touching ? 1 : 0;
       benchmark::DoNotOptimize(g);
     }
   };
-  pass();
-  for (auto _ : state) pass();
+  pass(true);
+  for (auto _ : state) pass(false);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
-  state.SetLabel("pairs=" + std::to_string(pairs.size()) + " touching=" + std::to_string(touching));
+  state.SetLabel(std::string(warm ? "started " : "") + "pairs=" + std::to_string(pairs.size()) +
+                 " touching=" + std::to_string(touching));
 }
-BENCHMARK(BM_Narrow_Checkpoint)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Narrow_Checkpoint)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The neighbour list's rebuild on a checkpoint's state (PANCAKE_BENCH_RUN and
 // PANCAKE_BENCH_SCENE as above): the grid's pairs within reach and skin, as the contact stage

@@ -334,6 +334,43 @@ TEST(NarrowPhaseDiskDisk, MatchesBruteForceRandom) {
   }
 }
 
+// The search along a's rim from a start (the pair's closest direction at the last step) finds
+// the closest points the search without one finds: the same distance to round-off, the same
+// points to its tolerance (~1e-10 m), and each point the other's nearest. Starts at the
+// closest direction, turned off it by 1e-4 to 1 rad, reversed, and anywhere: one that leads
+// to a rim minimum that is not the closest (two floes' rims have up to two) must be caught
+// by the proof, as a start far off must fall back to the full search
+TEST(NarrowPhaseDiskDisk, AStartAnywhereGivesTheSameClosestPoints) {
+  std::mt19937_64 rng(2412);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int family = trial % 3;  // not the point of family 3: it has no rim to search
+    const CoreDisk a = random_disk(rng, family, nullptr);
+    const CoreDisk b = random_disk(rng, family, &a);
+    const ClosestPoints cold = disk_disk_closest(a, b);
+    if (!(cold.distance > 1e-6)) continue;
+    const Vec3 n = (cold.on_b - cold.on_a) / cold.distance;
+    std::vector<Vec3> starts = {n, -n};
+    for (double angle : {1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0}) {
+      const Vec3 about = n.cross(Vec3(u(rng), u(rng), u(rng))).normalized();
+      starts.push_back(Eigen::AngleAxisd(angle, about) * n);
+    }
+    for (int k = 0; k < 4; ++k) starts.push_back(Vec3(u(rng), u(rng), u(rng)).normalized());
+    for (const Vec3& start : starts) {
+      const ClosestPoints c = disk_disk_closest(a, b, &start);
+      expect_valid(c, a, b);
+      EXPECT_NEAR(c.distance, cold.distance, 1e-13 * (1.0 + cold.distance)) << "trial " << trial;
+      EXPECT_LT((c.on_a - cold.on_a).norm(), 1e-8) << "trial " << trial;
+      EXPECT_LT((c.on_b - cold.on_b).norm(), 1e-8) << "trial " << trial;
+      EXPECT_LT((nearest_on_disk(c.on_a, b) - c.on_b).norm(), 1e-9) << "trial " << trial;
+      EXPECT_LT((nearest_on_disk(c.on_b, a) - c.on_a).norm(), 1e-9) << "trial " << trial;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000);
+}
+
 TEST(NarrowPhaseDiskDisk, MatchesGridAgainstGrid) {
   std::mt19937_64 rng(777);
   for (int trial = 0; trial < 12; ++trial) {

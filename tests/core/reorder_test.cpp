@@ -63,8 +63,9 @@ TEST(FloeArrays, ReorderMovesEveryArrayAndNumbersTheKeysAnew) {
   EXPECT_LT(csv.find("\n101,"), csv.find("\n102,"));
 }
 
-ContactRecord record(std::uint32_t a, std::uint32_t b, std::uint64_t touching, const Vec3& tangential, double twist) {
-  return {a, b, touching, tangential, twist};
+ContactRecord record(std::uint32_t a, std::uint32_t b, std::uint64_t touching, const Vec3& tangential, double twist,
+                     const Eigen::Vector3f& closest = Eigen::Vector3f::Zero()) {
+  return {a, b, touching, tangential, twist, closest};
 }
 
 TEST(ContactStage, ReorderedFloesTakeTheirRecordsAlong) {
@@ -73,7 +74,7 @@ TEST(ContactStage, ReorderedFloesTakeTheirRecordsAlong) {
   ContactStage stage(ContactLaw{}, make_floe_shape(1.0, 0.167, 900.0), MassModel{}, 4.0, std::nullopt, std::cos(0.1));
   const std::uint64_t a_point = std::uint64_t{1} << 2, b_point = std::uint64_t{1} << (face_bit_b + 5),
                       single = std::uint64_t{1} << single_point_bit;
-  stage.set_history({record(3, 5, a_point | single, Vec3(1, 2, 3), 0.5),   // 2, 0: turns about
+  stage.set_history({record(3, 5, a_point | single, Vec3(1, 2, 3), 0.5, Eigen::Vector3f(0.6f, 0.0f, -0.8f)),  // 2, 0: turns about
                      record(3, 9, b_point, Vec3(4, 5, 6), -0.25),          // 2, 1: turns about
                      record(4, 8, a_point, Vec3(7, 8, 9), 1.0),            // gone
                      record(5, barrier_key, single, Vec3(0, 0, 1), 0.0),  // 0, barrier
@@ -91,6 +92,7 @@ TEST(ContactStage, ReorderedFloesTakeTheirRecordsAlong) {
   EXPECT_EQ(h[0].tangential, Vec3(-1, -2, -3));  // the spring's force on the new b
   EXPECT_EQ(h[0].twist, 0.5);                     // on b about the normal from a to b: the same
   EXPECT_EQ(h[0].touching, a_as_b | single);      // a's face point is now b's
+  EXPECT_EQ(h[0].closest, Eigen::Vector3f(-0.6f, 0.0f, 0.8f));  // from the new a toward the new b
   EXPECT_EQ(h[1].key_a, 0u);  // key 5's floe and the barrier
   EXPECT_EQ(h[1].key_b, barrier_key);
   EXPECT_EQ(h[1].tangential, Vec3(0, 0, 1));

@@ -84,6 +84,7 @@ CheckpointState sample_state() {
   a.touching = (std::uint64_t{1} << 48) | 0b1011;
   a.tangential = Vec3(0.1, -0.2, 1e-9);
   a.twist = -3.25e-7;
+  a.closest = Eigen::Vector3f(0.6f, -0.8f, 1e-7f);
   ContactRecord b;
   b.key_a = 700000000u;
   b.key_b = barrier_key;
@@ -153,6 +154,7 @@ TEST(Checkpoint, EveryFieldRoundTripsBitForBit) {
     EXPECT_EQ(x.touching, y.touching);
     expect_same(x.tangential, y.tangential);
     EXPECT_EQ(bits(x.twist), bits(y.twist));
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(std::bit_cast<std::uint32_t>(x.closest[c]), std::bit_cast<std::uint32_t>(y.closest[c]));
   }
   EXPECT_EQ(r.world.inflow_rng, s.world.inflow_rng);
   EXPECT_EQ(bits(r.world.next_inflow), bits(s.world.next_inflow));
@@ -235,6 +237,46 @@ TEST(Checkpoint, ForeignFilesAndOtherVersionsAreRefused) {
   EXPECT_FALSE(refusal(longer).empty());
 }
 
+// the payload of version 6 from that of version 7: without the contacts' closest directions
+// (three floats after each record's twist). The history is found by its count (u64) and its
+// first record's keys, which sample_state makes unlike anything before them
+std::string without_closest(const std::string& v7, const CheckpointState& s) {
+  std::string head;
+  auto put = [&head](const auto& v) { head.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(static_cast<std::uint64_t>(s.world.contact_history.size()));
+  put(s.world.contact_history[0].key_a);
+  put(s.world.contact_history[0].key_b);
+  const std::size_t at = v7.find(head);
+  EXPECT_NE(at, std::string::npos);
+  EXPECT_EQ(v7.find(head, at + 1), std::string::npos);
+  constexpr std::size_t v6_record = 4 + 4 + 8 + 24 + 8;
+  std::string out = v7.substr(0, at + 8);
+  std::size_t from = at + 8;
+  for (std::size_t k = 0; k < s.world.contact_history.size(); ++k, from += v6_record + 12) out += v7.substr(from, v6_record);
+  return out + v7.substr(from);
+}
+
+// Version 6 had everything of 7 but the contacts' closest directions: it is read, with none
+TEST(Checkpoint, Version6IsReadWithoutClosestDirections) {
+  const CheckpointState s = sample_state();
+  const std::string v7 = encode_checkpoint(s);
+  const std::size_t header = 8 + 4 + 8;
+  const std::string v6 = without_closest(v7.substr(header, v7.size() - header - 32), s);
+  const CheckpointState r = decode_checkpoint(checkpoint_bytes(6, v6), "v6");
+  expect_same(r.world.floes, s.world.floes);
+  ASSERT_EQ(r.world.contact_history.size(), s.world.contact_history.size());
+  for (std::size_t k = 0; k < s.world.contact_history.size(); ++k) {
+    EXPECT_EQ(r.world.contact_history[k].key_b, s.world.contact_history[k].key_b);
+    expect_same(r.world.contact_history[k].tangential, s.world.contact_history[k].tangential);
+    EXPECT_TRUE(r.world.contact_history[k].closest.isZero(0.0f));
+  }
+  EXPECT_EQ(r.profile_text, s.profile_text);
+  EXPECT_EQ(r.overrun.deepest_floe, s.overrun.deepest_floe);
+  // the other way round, each layout ends early or runs over
+  EXPECT_THROW(decode_checkpoint(checkpoint_bytes(7, v6), "v7"), InputError);
+  EXPECT_THROW(decode_checkpoint(checkpoint_bytes(6, v7.substr(header, v7.size() - header - 32)), "v6"), InputError);
+}
+
 // the payload of version 5 from that of version 6: without the floes' keys, which it did not
 // have (the next key, u32, before the floe count, and each floe's, u32, after its id). The
 // floes follow the scene's digest (u64 length and its text) and dt, time, steps and next_id
@@ -257,9 +299,10 @@ std::string without_keys(const std::string& v6, const CheckpointState& s) {
 // empty tally; version 3 is refused
 TEST(Checkpoint, Versions4And5AreReadWithTheIdsAsKeys) {
   CheckpointState s = sample_state();
-  const std::string v6 = encode_checkpoint(s);
+  const std::string v7 = encode_checkpoint(s);
   const std::size_t header = 8 + 4 + 8, tally = 8 + 8 + 4 + 8 + 8 + 4;
-  const std::string v5 = without_keys(v6.substr(header, v6.size() - header - 32), s);
+  const std::string v6 = without_closest(v7.substr(header, v7.size() - header - 32), s);
+  const std::string v5 = without_keys(v6, s);
   // what the old versions mean: keys are ids
   for (std::size_t i = 0; i < s.world.floes.size(); ++i) s.world.floes.key[i] = s.world.floes.id[i];
   s.world.floes.next_key = s.world.next_id;
@@ -283,7 +326,7 @@ TEST(Checkpoint, Versions4And5AreReadWithTheIdsAsKeys) {
   EXPECT_THROW(decode_checkpoint(checkpoint_bytes(6, v5), "v6"), InputError);
   EXPECT_TRUE(contains(refusal(checkpoint_bytes(3, payload)), "version"));
   // the helper writes what encode_checkpoint writes
-  EXPECT_EQ(checkpoint_bytes(6, v6.substr(header, v6.size() - header - 32)), v6);
+  EXPECT_EQ(checkpoint_bytes(7, v7.substr(header, v7.size() - header - 32)), v7);
 }
 
 TEST(Checkpoint, FloeKeysOutOfOrderAreRefused) {
