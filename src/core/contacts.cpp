@@ -380,7 +380,7 @@ void ContactStage::evaluate_contact(Active& c, const FloeArrays& floes, const Ve
     twist = h.twist;
   }
   // where the core disks' closest points were found, the next step's search starts there
-  if (!c.barrier && shape_.r1 > 0.0 && g.share > 0.0 && !g.cores_intersect) rec.closest = g.single.normal.cast<float>();
+  if (!c.barrier && shape_.r1 > 0.0) rec.closest = closest_direction(g).cast<float>();
 
   const Vec3 ca = floes.position[c.a];
   Vec3 va, wa;

@@ -109,6 +109,12 @@ inline double pressing_distance(double r2a, double r2b) {
 ContactGeometry floe_floe_contact(const CoreDisk& a, double r2a, const CoreDisk& b, double r2b,
                                   double parallel_cos, Vec3* separation = nullptr, const Vec3* start = nullptr);
 
+// the core disks' closest direction (a toward b) where floe_floe_contact found their closest
+// points (what it returns in separation), else zero: the start of the pair's next search
+inline Vec3 closest_direction(const ContactGeometry& g) {
+  return g.share > 0.0 && !g.cores_intersect ? g.single.normal : Vec3::Zero();
+}
+
 // The same for spheres (floes with r1 = 0, pancake's sphere limit): the closest points are the
 // centres, so neither axis is needed. For a pair that touches it returns what
 // floe_floe_contact returns with r1 = 0, to the bit; apart pairs are not touching in both.

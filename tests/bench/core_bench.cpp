@@ -469,8 +469,7 @@ void BM_Narrow_Checkpoint(benchmark::State& state) {
       const CoreDisk db{shifted_in_y(f.position[p.b], p.shift_y), floe_axis(f.orientation[p.b]), s.r1};
       const ContactGeometry g =
           floe_floe_contact(da, s.r2, db, s.r2, parallel_cos, &separation[k], warm ? &closest[k] : nullptr);
-      // (as ContactStage keeps it: where the core disks' closest points were found)
-      if (first && g.share > 0.0 && !g.cores_intersect) closest[k] = g.single.normal;
+      if (first) closest[k] = closest_direction(g);
       touching += g.touching ? 1 : 0;
       benchmark::DoNotOptimize(g);
     }
